@@ -1,0 +1,63 @@
+//! Command-line edge: argument parsing (clap), context-rich errors (anyhow), exit codes.
+
+mod analytic;
+mod args;
+mod magnification;
+
+use std::io::Write;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Exit status when a command could not do its job (bad input, usage error).
+pub const EXIT_INPUT: u8 = 2;
+/// Exit status when a validation check ran and failed.
+#[allow(dead_code)]
+pub const EXIT_CHECK_FAILED: u8 = 1;
+
+/// Rigid-body cross-check of the closed-form estimate of unanchored tank rocking
+/// (Taniguchi et al.). All quantities are SI: m, kg, s, rad.
+#[derive(Debug, Parser)]
+#[command(name = "tankrock", version, about, long_about = None)]
+#[command(after_help = "Exit status: 0 ok, 1 a validation check failed, 2 usage or input error.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// The paper's closed form (Eq. 12, 16, 18, 19) laid out like Tables 2a/2b.
+    Analytic(analytic::Args),
+    /// Growth of the SDOF magnification factor with the number of harmonic cycles (Fig. 9).
+    Magnification(magnification::Args),
+}
+
+/// Parses the command line, runs the command, maps errors to exit codes.
+pub fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                ExitCode::from(EXIT_INPUT)
+            } else {
+                ExitCode::SUCCESS
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Analytic(a) => analytic::run(a),
+        Command::Magnification(a) => magnification::run(a),
+    };
+    match result {
+        Ok(code) => {
+            let _ = std::io::stdout().flush();
+            ExitCode::from(code)
+        }
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(EXIT_INPUT)
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The command line as a user runs it: output, JSON shape, exit codes and error messages.
+
+use std::process::Command;
+
+fn tankrock(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_tankrock"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn analytic_prints_tables_2a_and_2b_side_by_side() {
+    let out = tankrock(&["analytic", "models/lng-51m.toml"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        text.contains("dead weight included (2a)") && text.contains("dead weight excluded (2b)")
+    );
+    // The S = 10 row: Table 2a 3.424 (computed 3.4246 prints as 3.425) / 3.238 / 3.097,
+    // Table 2b 3.878 (3.8785) / 3.644 / 3.467, discrepancies 13.3 / 12.5 / 12.0.
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("10 |"))
+        .expect("an S = 10 row");
+    for v in ["3.238", "3.097", "3.644", "3.467", "13.3", "12.5", "12.0"] {
+        assert!(row.contains(v), "'{v}' not in the S = 10 row: {row}");
+    }
+}
+
+#[test]
+fn analytic_json_rows_carry_their_parameters() {
+    let out = tankrock(&[
+        "analytic",
+        "models/lng-51m.toml",
+        "--json",
+        "--s-ratio",
+        "5,10",
+        "--zmax",
+        "10",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(
+        rows.len(),
+        2 * 3 * 2,
+        "2 dead-weight cases x 3 widths x 2 S values"
+    );
+    for key in [
+        "D", "g", "T_b", "m_b", "H_b", "m_r", "H_r", "R_r", "I_r", "m_rb", "H_rb", "m_sh", "H_sh",
+        "R_sh", "I_sh", "m_rf", "H_rf", "R_rf", "I_rf", "m_bp", "m_l",
+    ] {
+        assert!(
+            rows[0]["parameters"][key].is_number(),
+            "parameters.{key} missing"
+        );
+    }
+    for key in [
+        "uplift_width",
+        "s_ratio",
+        "zmax",
+        "theta_ddot",
+        "bulging_accel",
+        "base_shear",
+        "reaction",
+        "onset_zmax",
+    ] {
+        assert!(rows[0][key].is_number(), "{key} missing");
+    }
+    assert!(rows[0]["dead_weight"].is_boolean());
+}
+
+#[test]
+fn analytic_reports_no_rocking_as_a_value() {
+    let out = tankrock(&["analytic", "models/lng-51m.toml", "--json", "--zmax", "0.1"]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let row = &v["rows"][0];
+    assert!(row["theta_ddot"].is_null(), "{row}");
+    assert!(
+        row["reason"].as_str().unwrap().contains("no rocking"),
+        "{row}"
+    );
+}
+
+#[test]
+fn magnification_json() {
+    let out = tankrock(&[
+        "magnification",
+        "--period",
+        "0.4",
+        "--damping",
+        "0.01",
+        "--json",
+    ]);
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let cycles = v["cycles"].as_array().unwrap();
+    assert_eq!(cycles.len(), 10);
+    assert_eq!(cycles[0]["n"], 1);
+    // S after one cycle at resonance, 1 % damping: about pi minus damping losses.
+    let s1 = cycles[0]["s_ratio"].as_f64().unwrap();
+    assert!(s1 > 2.9 && s1 < 3.15, "S(1) = {s1}");
+}
+
+#[test]
+fn input_errors_exit_2_with_a_message() {
+    for (args, fragment) in [
+        (
+            vec!["analytic", "models/nope.toml"],
+            "models/nope.toml: cannot read",
+        ),
+        (vec!["analytic", "models/twodof.toml"], "needs a tank model"),
+        (
+            vec!["analytic", "models/lng-51m.toml", "--uplift-width", "0.045"],
+            "not tabulated",
+        ),
+        (
+            vec!["analytic", "models/lng-51m.toml", "--s-ratio", "x"],
+            "--s-ratio",
+        ),
+        (vec!["magnification", "--damping", "2"], "--damping"),
+        (vec!["analytic"], "MODEL"),
+    ] {
+        let out = tankrock(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(fragment),
+            "{args:?}: '{fragment}' not in: {err}"
+        );
+    }
+}

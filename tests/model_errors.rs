@@ -1,0 +1,143 @@
+//! Bad model files: each is an error naming the file and the key path, never a panic.
+
+use std::path::Path;
+
+use tankrock::error::ModelError;
+use tankrock::model::{self, Model};
+
+fn bundled(name: &str) -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("models")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// Parses `text` as `bad.toml` and returns the error, failing the test if it parsed.
+fn error_of(text: &str) -> ModelError {
+    match model::parse(Path::new("models/bad.toml"), text) {
+        Ok(m) => panic!("expected an error, parsed a {} model", m.kind()),
+        Err(e) => e,
+    }
+}
+
+fn assert_key_error(text: &str, key: &str, fragment: &str) {
+    let e = error_of(text);
+    let msg = e.to_string();
+    assert_eq!(e.key(), Some(key), "wrong key in: {msg}");
+    assert!(
+        msg.starts_with("models/bad.toml: key '"),
+        "no file name in: {msg}"
+    );
+    assert!(msg.contains(fragment), "'{fragment}' not in: {msg}");
+}
+
+#[test]
+fn bundled_models_load() {
+    for (file, kind) in [
+        ("lng-51m.toml", "tank"),
+        ("housner-block.toml", "block"),
+        ("twodof.toml", "twodof"),
+    ] {
+        let m =
+            model::parse(Path::new(file), &bundled(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(m.kind(), kind);
+    }
+}
+
+#[test]
+fn derived_values_are_computed_and_flagged() {
+    let Model::Tank(t) = model::parse(Path::new("t"), &bundled("lng-51m.toml")).unwrap() else {
+        panic!()
+    };
+    // m_l = rho pi D^2 / 4 depth; the paper gives 2.822e7 kg.
+    assert!(
+        t.derived.m_l && (t.fluid_mass - 2.822e7).abs() < 0.0005e7,
+        "{}",
+        t.fluid_mass
+    );
+    // Thin-walled shell about a diameter: m (D^2/8 + L^2/12).
+    let expected = 5.14e5 * (51.5f64.powi(2) / 8.0 + 30.0f64.powi(2) / 12.0);
+    assert!(t.derived.i_sh && (t.shell.inertia - expected).abs() < 1e-6 * expected);
+    assert!(t.roof.is_none());
+}
+
+#[test]
+fn missing_key() {
+    let text = bundled("lng-51m.toml").replace("m_b = 1.787e7", "");
+    assert_key_error(&text, "bulging.m_b", "is missing");
+}
+
+#[test]
+fn negative_mass() {
+    let text = bundled("lng-51m.toml").replace("m_r = 5.418e6", "m_r = -5.418e6");
+    assert_key_error(&text, "uplift[1].m_r", "must be positive, got -5418000");
+}
+
+#[test]
+fn zero_mass() {
+    let text = bundled("twodof.toml").replace("m_1 = 2000.0", "m_1 = 0.0");
+    assert_key_error(&text, "spring_mass.m_1", "must be positive, got 0");
+}
+
+#[test]
+fn nan_value() {
+    let text = bundled("housner-block.toml").replace("density = 2000.0", "density = nan");
+    assert_key_error(&text, "block.density", "must be a finite number");
+    let text = bundled("lng-51m.toml").replace("H_b = 12.092", "H_b = inf");
+    assert_key_error(&text, "bulging.H_b", "must be a finite number");
+}
+
+#[test]
+fn uplift_width_outside_range() {
+    for bad in ["0.0", "0.5", "-0.03", "0.7"] {
+        let text = bundled("lng-51m.toml").replace("width = 0.05", &format!("width = {bad}"));
+        assert_key_error(&text, "uplift[2].width", "must be in (0, 0.5)");
+    }
+}
+
+#[test]
+fn unknown_key() {
+    let text = bundled("lng-51m.toml").replace("[shell]", "[shell]\nm_shell = 1.0");
+    assert_key_error(&text, "shell.m_shell", "is not a known key");
+    let text = format!("{}\nunexpected = 1\n", bundled("housner-block.toml"));
+    // A top-level key after a table belongs to that table in TOML.
+    assert_key_error(&text, "block.unexpected", "is not a known key");
+    let text = format!("frobnicate = true\n{}", bundled("housner-block.toml"));
+    assert_key_error(&text, "frobnicate", "is not a known key");
+}
+
+#[test]
+fn wrong_type_and_kind() {
+    let text = bundled("lng-51m.toml").replace("\nD = 51.5", "\nD = \"51.5\"");
+    assert_key_error(&text, "tank.D", "must be a number, got a string");
+    let text = bundled("housner-block.toml").replace("kind = \"block\"", "kind = \"silo\"");
+    assert_key_error(&text, "kind", "must be \"tank\", \"block\" or \"twodof\"");
+    assert_key_error("name = \"x\"\n", "kind", "is missing");
+}
+
+#[test]
+fn damping_out_of_range() {
+    let text = bundled("lng-51m.toml").replace("h_b = 0.01", "h_b = 1.2");
+    assert_key_error(&text, "bulging.h_b", "must be in [0, 1)");
+}
+
+#[test]
+fn syntax_error_names_the_file_and_line() {
+    let e = error_of("kind = \"tank\"\n[tank\nD = 1\n");
+    let msg = e.to_string();
+    assert!(matches!(e, ModelError::Syntax { .. }), "{msg}");
+    assert!(
+        msg.starts_with("models/bad.toml: not a valid TOML file"),
+        "{msg}"
+    );
+    assert!(msg.contains("line 2"), "{msg}");
+}
+
+#[test]
+fn missing_file() {
+    let e = model::load(Path::new("models/does-not-exist.toml")).unwrap_err();
+    assert!(matches!(e, ModelError::Io { .. }));
+    assert!(e.to_string().contains("models/does-not-exist.toml"), "{e}");
+}
