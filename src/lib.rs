@@ -5,10 +5,22 @@
 //! magnification factor*.
 //!
 //! The data flow follows the module names:
-//! model file -> [`model`] (validated description) -> [`analytic`] (the paper's closed form,
-//! Section 4) with `S` from [`magnification`] (paper Fig. 9).
+//! model file -> [`model`] (validated description) -> [`mechanism`] (the planar rigid
+//! mechanism that is simulated) + [`excitation`] (ground motion) -> [`ode`] (direct
+//! integration) or [`sim`] (the Rapier scene) -> [`probe`] (time series) and [`events`] ->
+//! [`signal`] (filter) -> [`report`] (peaks beside [`analytic`], the paper's closed form,
+//! Section 4, with `S` from [`magnification`], paper Fig. 9). [`run`] strings them together.
 
 pub mod analytic;
 pub mod error;
+pub mod events;
+pub mod excitation;
 pub mod magnification;
+pub mod mechanism;
 pub mod model;
+pub mod ode;
+pub mod probe;
+pub mod report;
+pub mod run;
+pub mod signal;
+pub mod sim;

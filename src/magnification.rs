@@ -195,6 +195,44 @@ impl Sdof {
     }
 }
 
+/// The exact response of the SDOF oscillator (period `period` s, damping ratio `damping`)
+/// to a base acceleration that is linear between samples `accel` (m/s^2) spaced `dt` (s),
+/// from rest: the Nigam-Jennings recursion (the closed-form solution over each interval of a
+/// linearly varying load). Returns the absolute acceleration `x'' + z''` at each sample.
+pub fn response_to_samples(accel: &[f64], dt: f64, period: f64, damping: f64) -> Vec<f64> {
+    let w = 2.0 * PI / period;
+    let z = damping;
+    let sq = (1.0 - z * z).sqrt();
+    let wd = w * sq;
+    let k = w * w;
+    let e = (-z * w * dt).exp();
+    let (s, c) = (wd * dt).sin_cos();
+    let a = e * (z / sq * s + c);
+    let b = e * (s / wd);
+    let cc = (2.0 * z / (w * dt)
+        + e * (((1.0 - 2.0 * z * z) / (wd * dt) - z / sq) * s - (1.0 + 2.0 * z / (w * dt)) * c))
+        / k;
+    let d = (1.0 - 2.0 * z / (w * dt)
+        + e * ((2.0 * z * z - 1.0) / (wd * dt) * s + 2.0 * z / (w * dt) * c))
+        / k;
+    let ap = -e * (w / sq * s);
+    let bp = e * (c - z / sq * s);
+    let cp = (-1.0 / dt + e * ((w / sq + z / (dt * sq)) * s + c / dt)) / k;
+    let dp = (1.0 - e * (z / sq * s + c)) / (k * dt);
+    let mut out = Vec::with_capacity(accel.len());
+    let (mut u, mut v) = (0.0, 0.0);
+    out.push(0.0);
+    for i in 1..accel.len() {
+        let (p0, p1) = (-accel[i - 1], -accel[i]);
+        let un = a * u + b * v + cc * p0 + d * p1;
+        let vn = ap * u + bp * v + cp * p0 + dp * p1;
+        u = un;
+        v = vn;
+        out.push(-(k * u + 2.0 * z * w * v));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,6 +250,27 @@ mod tests {
             assert!(
                 z.x.abs() < 1e-15 && z.v.abs() < 1e-15,
                 "{t} {h} {td}: {z:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn nigam_jennings_matches_the_closed_form_for_a_sine() {
+        let (t, h) = (0.4, 0.01);
+        let dt = 0.005;
+        let accel: Vec<f64> = (0..2001)
+            .map(|i| (2.0 * PI * i as f64 * dt / t).sin())
+            .collect();
+        let nj = response_to_samples(&accel, dt, t, h);
+        let exact = Sdof::new(t, h, t).unwrap();
+        // The sine is linear between samples only approximately: the recursion is exact for
+        // the piecewise-linear input, which differs from the sine by O(dt^2): 1e-3 relative.
+        for (i, a) in nj.iter().enumerate().step_by(97) {
+            let e = exact.state(i as f64 * dt).abs_accel;
+            assert!(
+                (a - e).abs() < 1e-3 * 50.0,
+                "t {}: {a} vs {e}",
+                i as f64 * dt
             );
         }
     }

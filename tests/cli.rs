@@ -141,3 +141,184 @@ fn input_errors_exit_2_with_a_message() {
         );
     }
 }
+
+#[test]
+fn simulate_json_has_the_documented_keys() {
+    let out = tankrock(&[
+        "simulate",
+        "models/lng-51m.toml",
+        "--protocol",
+        "fe",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "onset",
+        "landings",
+        "peaks",
+        "hops",
+        "max_uplift_left",
+        "max_uplift_right",
+        "max_theta_ddot_filtered",
+        "effective_s",
+        "settings",
+    ] {
+        assert!(v.get(key).is_some(), "key {key} missing");
+    }
+    assert!(v["onset"]["t"].is_number() && v["onset"]["edge"].is_string());
+    let l = &v["landings"][0];
+    for key in ["t", "edge", "omega_before", "omega_after"] {
+        assert!(l.get(key).is_some(), "landings[0].{key} missing");
+    }
+    let p = &v["peaks"][0];
+    for key in [
+        "landing",
+        "t",
+        "theta_ddot_filtered",
+        "estimate",
+        "estimate_model",
+    ] {
+        assert!(p.get(key).is_some(), "peaks[0].{key} missing");
+    }
+}
+
+#[test]
+fn a_run_that_never_rocks_says_so() {
+    // 0.1 m/s^2 for 1 s: far below the onset threshold.
+    let out = tankrock(&[
+        "simulate",
+        "models/lng-51m.toml",
+        "--amplitude",
+        "0.1",
+        "--period",
+        "0.4",
+        "--duration",
+        "1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("no uplift"), "{text}");
+    let out = tankrock(&[
+        "simulate",
+        "models/lng-51m.toml",
+        "--amplitude",
+        "0.1",
+        "--period",
+        "0.4",
+        "--duration",
+        "1",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["rocked"], false);
+    assert!(v["onset"].is_null());
+    assert!(v["message"].as_str().unwrap().contains("no uplift"));
+}
+
+#[test]
+fn simulate_csv_is_complete_with_units() {
+    let dir = std::env::temp_dir().join(format!("tankrock-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("run.csv");
+    let out = tankrock(&[
+        "simulate",
+        "models/twodof.toml",
+        "--amplitude",
+        "1.5",
+        "--duration",
+        "1",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    for col in [
+        "t_s",
+        "theta_rad",
+        "uplift_left_m",
+        "base_shear_N",
+        "theta_ddot_filtered_radps2",
+    ] {
+        assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
+    }
+    // 1 s at dt = 1e-4 s: 10 000 steps plus the initial sample.
+    assert_eq!(lines.count(), 10_001);
+    assert!(!dir.join("run.csv.partial").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn simulate_input_errors() {
+    for (args, fragment) in [
+        (
+            vec!["simulate", "models/lng-51m.toml", "--record", "nope.AT2"],
+            "nope.AT2: cannot read",
+        ),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--uplift-width", "0.045"],
+            "not tabulated",
+        ),
+        (
+            vec!["simulate", "models/housner-block.toml", "--amplitude", "1"],
+            "--period is required",
+        ),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--restitution", "1.5"],
+            "--restitution",
+        ),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--geometry", "sphere"],
+            "--geometry",
+        ),
+        (vec!["simulate", "models/lng-51m.toml", "--dt=-1"], "--dt"),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--filter-hz", "9000"],
+            "--filter-hz",
+        ),
+    ] {
+        let out = tankrock(&args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(fragment),
+            "{args:?}: '{fragment}' not in: {err}"
+        );
+    }
+}
+
+#[test]
+fn simulate_is_deterministic() {
+    let args = [
+        "simulate",
+        "models/twodof.toml",
+        "--amplitude",
+        "1.5",
+        "--duration",
+        "1",
+        "--json",
+    ];
+    let a = tankrock(&args);
+    let b = tankrock(&args);
+    assert!(a.status.success());
+    assert_eq!(a.stdout, b.stdout, "two identical runs differ");
+}

@@ -2,7 +2,9 @@
 
 mod analytic;
 mod args;
+mod bench;
 mod magnification;
+mod simulate;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -31,6 +33,10 @@ enum Command {
     Analytic(analytic::Args),
     /// Growth of the SDOF magnification factor with the number of harmonic cycles (Fig. 9).
     Magnification(magnification::Args),
+    /// Simulate a model under a ground motion (Rapier or direct integration).
+    Simulate(simulate::Args),
+    /// Steps per second and real-time factor of the Rapier scenes.
+    Bench(bench::Args),
 }
 
 /// Parses the command line, runs the command, maps errors to exit codes.
@@ -49,6 +55,8 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::Analytic(a) => analytic::run(a),
         Command::Magnification(a) => magnification::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Bench(a) => bench::run(a),
     };
     match result {
         Ok(code) => {

@@ -1,0 +1,661 @@
+//! `tankrock simulate`: one run of a model under a ground motion, with Rapier or the direct
+//! integrator; summary, CSV and JSON.
+
+use std::fmt::Write as _;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use serde_json::json;
+
+use tankrock::excitation::{self, AccelUnit, GroundMotion};
+use tankrock::mechanism::OscillatorMode;
+use tankrock::model::{self, Model};
+use tankrock::ode::LandingRule;
+use tankrock::report::Impulses;
+use tankrock::run::{self, Engine, Outcome, RunOptions};
+use tankrock::sim::{ContactGeometry, Frame};
+
+/// Arguments shared by every command that runs a simulation.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MotionArgs {
+    /// The paper's FE protocol: gravity ramped in over 1 s, then a 0.4 s sine for 4 s
+    /// (amplitude 1.0 m/s^2 unless --amplitude is given). The default when no other motion
+    /// is given.
+    #[arg(long, value_enum)]
+    pub protocol: Option<Protocol>,
+    /// Harmonic ground acceleration amplitude A, m/s^2 (with --protocol fe: the FE sine's
+    /// amplitude; Table 1 of the paper uses 10.0).
+    #[arg(long, value_name = "M/S^2")]
+    pub amplitude: Option<f64>,
+    /// Period of the harmonic ground acceleration, s (default: the model's T_b or T_1).
+    #[arg(long, value_name = "S")]
+    pub period: Option<f64>,
+    /// Start time of the harmonic ground acceleration, s.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub start: f64,
+    /// Duration of the harmonic ground acceleration, s.
+    #[arg(long, value_name = "S", default_value_t = 4.0)]
+    pub duration: f64,
+    /// A recorded accelerogram: PEER .AT2 (in g) or two-column CSV (time s, acceleration).
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
+    /// Scale factor applied to the record's accelerations.
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
+    pub scale: f64,
+    /// Unit of a CSV record's acceleration column.
+    #[arg(long, value_enum, default_value_t = CsvUnit::Mps2)]
+    pub record_unit: CsvUnit,
+}
+
+/// Ground-motion protocols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Protocol {
+    /// The paper's explicit FE run (Section 5).
+    Fe,
+}
+
+/// Unit of a CSV record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CsvUnit {
+    /// m/s^2.
+    Mps2,
+    /// g (9.80665 m/s^2).
+    G,
+}
+
+/// Arguments of the engine and the analogue.
+#[derive(Debug, Clone, clap::Args)]
+pub struct EngineArgs {
+    /// Engine: the Rapier scene or the direct integration (independent of Rapier).
+    #[arg(long, value_enum, default_value_t = EngineArg::Rapier)]
+    pub engine: EngineArg,
+    /// Ratio of uplift width to diameter selecting the tank's effective masses (tabulated
+    /// in the model).
+    #[arg(long, value_name = "RATIO", default_value_t = 0.04)]
+    pub uplift_width: f64,
+    /// Tank analogue: the bulging mass moves horizontally without weight (the paper's
+    /// ledger), or rides on the tank with weight and inertia (the literal 2DOF mapping).
+    #[arg(long, value_enum, default_value_t = AnalogueArg::Horizontal)]
+    pub analogue: AnalogueArg,
+    /// Carry the liquid that does not rock as a vertical load at the pivot (tank models).
+    /// Without it the pivot goes into tension and the tank slides (see README).
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub pivot_load: OnOff,
+    /// Restitution coefficient: set on the Rapier colliders; for --engine ode it selects the
+    /// restitution landing rule (theta'+ = -e theta'-) instead of Housner's.
+    #[arg(long, value_name = "E")]
+    pub restitution: Option<f64>,
+    /// Rapier time step, s (also the output interval of the direct integrator).
+    #[arg(long, value_name = "S")]
+    pub dt: Option<f64>,
+    /// Rapier solver substeps.
+    #[arg(long, value_name = "N")]
+    pub substeps: Option<usize>,
+    /// Natural frequency of the soft contact, Hz.
+    #[arg(long, value_name = "HZ")]
+    pub contact_hz: Option<f64>,
+    /// Damping ratio of the soft contact.
+    #[arg(long, value_name = "ZETA")]
+    pub contact_damping: Option<f64>,
+    /// Contact geometry of the base: cuboid, cylinder or hull:N (an N-gon prism).
+    #[arg(long, value_name = "GEOMETRY")]
+    pub geometry: Option<String>,
+    /// Coulomb friction coefficient of the contact.
+    #[arg(long, value_name = "MU")]
+    pub friction: Option<f64>,
+    /// Frame: ground (fixed foundation, pseudo-forces) or inertial (moving foundation).
+    #[arg(long, value_enum)]
+    pub frame: Option<FrameArg>,
+    /// Low-pass cut-off of the angular acceleration, Hz (the paper: 3 Hz).
+    #[arg(long, value_name = "HZ", default_value_t = 3.0)]
+    pub filter_hz: f64,
+    /// Order of the zero-phase Butterworth low-pass.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub filter_order: usize,
+    /// Filter the angular acceleration with the landing impulses (as the paper's FE result)
+    /// or without them.
+    #[arg(long, value_enum, default_value_t = ImpulsesArg::Include)]
+    pub impulses: ImpulsesArg,
+    /// End time of the run, s (default: when the ground motion ends).
+    #[arg(long, value_name = "S")]
+    pub end: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum EngineArg {
+    /// rapier3d (f64).
+    Rapier,
+    /// Direct integration (Dormand-Prince with event detection).
+    Ode,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AnalogueArg {
+    /// Bulging mass moves horizontally, no weight, no rigid inertia.
+    Horizontal,
+    /// Bulging mass rides on the tank with weight and inertia.
+    Riding,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrameArg {
+    /// Fixed foundation, pseudo-forces.
+    Ground,
+    /// Kinematic foundation moving with the ground.
+    Inertial,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ImpulsesArg {
+    /// With the landing impulses.
+    Include,
+    /// Without them.
+    Exclude,
+}
+
+/// Arguments of `tankrock simulate`.
+#[derive(Debug, clap::Args)]
+#[command(
+    long_about = "Simulates a model under a ground motion and reports uplift onset, \
+landings, hops and the peak filtered angular acceleration between landings next to the \
+paper's closed-form estimate (Eq. 16, with S from the magnification growth of the anchored \
+bulging oscillator) and the same closed form with the simulated analogue's own parameters. \
+SI units throughout."
+)]
+pub struct Args {
+    /// Model file (tank, block or twodof), e.g. models/lng-51m.toml.
+    pub model: PathBuf,
+    #[command(flatten)]
+    pub motion: MotionArgs,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// Write every probe per step to this CSV file (header row names each column's unit).
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Print one JSON object on stdout instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The period the harmonic motion defaults to.
+fn default_period(model: &Model) -> Option<f64> {
+    match model {
+        Model::Tank(t) => Some(t.bulging.period),
+        Model::TwoDof(m) => Some(m.t_1),
+        Model::Block(_) => None,
+    }
+}
+
+/// Builds the ground motion from the arguments.
+pub fn ground_motion(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
+    let finite = |name: &str, v: f64| -> Result<()> {
+        if !v.is_finite() {
+            bail!("{name} must be a finite number, got {v}");
+        }
+        Ok(())
+    };
+    finite("--scale", m.scale)?;
+    if let Some(path) = &m.record {
+        if m.protocol.is_some() || m.amplitude.is_some() || m.period.is_some() {
+            bail!("--record cannot be combined with --protocol, --amplitude or --period");
+        }
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        let rec = if ext == "at2" {
+            excitation::read_at2(path)?
+        } else {
+            let unit = match m.record_unit {
+                CsvUnit::Mps2 => AccelUnit::MetresPerSecondSquared,
+                CsvUnit::G => AccelUnit::G,
+            };
+            excitation::read_csv(path, unit)?
+        };
+        return Ok(GroundMotion::Record(rec.scaled(m.scale)));
+    }
+    if let Some(a) = m.amplitude {
+        finite("--amplitude", a)?;
+    }
+    if m.protocol == Some(Protocol::Fe) || (m.amplitude.is_none() && m.period.is_none()) {
+        if m.period.is_some() {
+            bail!("--protocol fe fixes the period at 0.4 s; drop --period");
+        }
+        return Ok(GroundMotion::fe_protocol(m.amplitude.unwrap_or(1.0)));
+    }
+    let amplitude = m
+        .amplitude
+        .context("--period needs --amplitude (the harmonic ground acceleration, m/s^2)")?;
+    let period = match m.period.or(default_period(model)) {
+        Some(p) => p,
+        None => bail!("--period is required for a block model (no natural period to default to)"),
+    };
+    if !(period.is_finite() && period > 0.0) {
+        bail!("--period must be positive, got {period}");
+    }
+    if !(m.duration.is_finite() && m.duration > 0.0) {
+        bail!("--duration must be positive, got {}", m.duration);
+    }
+    if !(m.start.is_finite() && m.start >= 0.0) {
+        bail!("--start must be >= 0, got {}", m.start);
+    }
+    Ok(GroundMotion::harmonic(
+        amplitude, period, m.start, m.duration,
+    ))
+}
+
+/// Builds the run options from the arguments.
+pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> {
+    let mut o = RunOptions {
+        engine: match e.engine {
+            EngineArg::Rapier => Engine::Rapier,
+            EngineArg::Ode => Engine::Ode,
+        },
+        ..RunOptions::default()
+    };
+    o.tank.uplift_width = e.uplift_width;
+    o.tank.mode = match e.analogue {
+        AnalogueArg::Horizontal => OscillatorMode::Horizontal,
+        AnalogueArg::Riding => OscillatorMode::Riding,
+    };
+    o.tank.pivot_load = e.pivot_load == OnOff::On;
+    if let Some(r) = e.restitution {
+        if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
+            bail!("--restitution must be in [0, 1], got {r}");
+        }
+        o.sim.restitution = r;
+        o.landing = LandingRule::Restitution(r);
+    }
+    if let Some(dt) = e.dt {
+        o.sim.dt = dt;
+    }
+    if let Some(n) = e.substeps {
+        o.sim.substeps = n;
+    }
+    if let Some(hz) = e.contact_hz {
+        o.sim.contact_hz = hz;
+    }
+    if let Some(z) = e.contact_damping {
+        o.sim.contact_damping = z;
+    }
+    if let Some(mu) = e.friction {
+        o.sim.friction = mu;
+    }
+    if let Some(f) = e.frame {
+        o.sim.frame = match f {
+            FrameArg::Ground => Frame::Ground,
+            FrameArg::Inertial => Frame::Inertial,
+        };
+    }
+    if let Some(g) = &e.geometry {
+        o.sim.geometry = parse_geometry(g)?;
+    }
+    if !(o.sim.dt.is_finite() && o.sim.dt > 0.0 && o.sim.dt <= 0.01) {
+        bail!("--dt must be in (0, 0.01] s, got {}", o.sim.dt);
+    }
+    o.filter.cutoff_hz = e.filter_hz;
+    o.filter.order = e.filter_order;
+    o.filter.impulses = match e.impulses {
+        ImpulsesArg::Include => Impulses::Include,
+        ImpulsesArg::Exclude => Impulses::Exclude,
+    };
+    o.end = e.end.unwrap_or_else(|| ground.end_time());
+    if !(o.end.is_finite() && o.end > 0.0) {
+        bail!("--end must be positive, got {}", o.end);
+    }
+    if o.end / o.sim.dt > 2.0e8 {
+        bail!("--end / --dt asks for more than 2e8 steps; shorten the run or raise --dt");
+    }
+    Ok(o)
+}
+
+fn parse_geometry(s: &str) -> Result<ContactGeometry> {
+    match s {
+        "cuboid" => Ok(ContactGeometry::Cuboid),
+        "cylinder" => Ok(ContactGeometry::Cylinder),
+        _ => {
+            if let Some(n) = s.strip_prefix("hull:") {
+                let n: u32 = n
+                    .parse()
+                    .with_context(|| format!("--geometry {s}: N in hull:N must be an integer"))?;
+                Ok(ContactGeometry::Hull(n))
+            } else {
+                bail!("--geometry must be cuboid, cylinder or hull:N, got '{s}'")
+            }
+        }
+    }
+}
+
+/// Runs the simulation with a progress bar on a terminal.
+pub fn run_with_progress(
+    model: &Model,
+    ground: &GroundMotion,
+    opts: &RunOptions,
+) -> Result<Outcome> {
+    let steps = opts.end / opts.sim.dt;
+    // Rapier here runs at some 10^5 steps/s: show a bar for runs expected to take > 1 s.
+    let show = std::io::stderr().is_terminal() && steps > 1.0e5;
+    let bar = show.then(|| {
+        let b = indicatif::ProgressBar::new((opts.end * 1000.0) as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} ms simulated ({eta})")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let out = run::run(model, ground, opts, |t| {
+        if let Some(b) = &bar {
+            b.set_position((t * 1000.0) as u64);
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok(out?)
+}
+
+/// Runs the command; returns the exit code.
+pub fn run(args: Args) -> Result<u8> {
+    let model = model::load(&args.model)?;
+    let ground = ground_motion(&args.motion, &model)?;
+    let opts = run_options(&args.engine, &ground)?;
+    let out = run_with_progress(&model, &ground, &opts)
+        .with_context(|| format!("simulating {}", args.model.display()))?;
+    if let Some(path) = &args.csv {
+        write_csv(path, &out).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if args.json {
+        println!("{}", json_summary(&model, &ground, &opts, &out));
+    } else {
+        print!(
+            "{}",
+            human_summary(&args.model, &model, &ground, &opts, &out)
+        );
+    }
+    Ok(0)
+}
+
+/// The settings object of the JSON output.
+pub fn settings_json(opts: &RunOptions, ground: &GroundMotion) -> serde_json::Value {
+    json!({
+        "engine": opts.engine,
+        "sim": opts.sim,
+        "landing_rule": match opts.landing {
+            LandingRule::Housner => json!("housner"),
+            LandingRule::Restitution(e) => json!({"restitution": e}),
+        },
+        "uplift_width": opts.tank.uplift_width,
+        "analogue": opts.tank.mode,
+        "pivot_load": opts.tank.pivot_load,
+        "filter": opts.filter,
+        "end": opts.end,
+        "ground": ground.describe(),
+    })
+}
+
+fn json_summary(
+    model: &Model,
+    ground: &GroundMotion,
+    opts: &RunOptions,
+    out: &Outcome,
+) -> serde_json::Value {
+    let r = &out.report;
+    let ev = &out.events;
+    json!({
+        "model": model.name(),
+        "rocked": out.rocked(),
+        "message": if out.rocked() { serde_json::Value::Null } else { json!(no_uplift_message(opts, out)) },
+        "onset": ev.onset.map(|o| json!({"t": o.t, "edge": o.edge, "pivot": o.pivot})),
+        "landings": ev.landings.iter().map(|l| json!({
+            "t": l.t, "edge": l.edge, "omega_before": l.omega_before, "omega_after": l.omega_after,
+            "restitution": l.restitution(),
+        })).collect::<Vec<_>>(),
+        "peaks": r.peaks.iter().map(|p| json!({
+            "landing": p.landing, "t": p.t, "theta_ddot_filtered": p.theta_ddot_filtered,
+            "s_ratio": p.s_ratio, "estimate": p.estimate, "estimate_model": p.estimate_model,
+        })).collect::<Vec<_>>(),
+        "hops": ev.hops,
+        "tension": ev.tension,
+        "max_uplift_left": r.max_uplift_left,
+        "max_uplift_right": r.max_uplift_right,
+        "max_theta_ddot_filtered": r.max_theta_ddot_filtered,
+        "effective_s": r.effective_s,
+        "anchored_s": r.final_s,
+        "max_slip": out.max_slip,
+        "mechanism": out.mechanism,
+        "settings": settings_json(opts, ground),
+    })
+}
+
+fn no_uplift_message(opts: &RunOptions, out: &Outcome) -> String {
+    format!(
+        "no uplift: neither edge rose above {:.3} mm (largest lifts: left {:.4} mm, right {:.4} mm)",
+        opts.sim.uplift_threshold * 1e3,
+        out.report.max_uplift_left * 1e3,
+        out.report.max_uplift_right * 1e3
+    )
+}
+
+fn human_summary(
+    path: &Path,
+    model: &Model,
+    ground: &GroundMotion,
+    opts: &RunOptions,
+    out: &Outcome,
+) -> String {
+    let mut s = String::new();
+    let w = &mut s;
+    let m = &out.mechanism;
+    let _ = writeln!(w, "{} ({})", m.name, path.display());
+    match opts.engine {
+        Engine::Rapier => {
+            let si = &opts.sim;
+            let _ = writeln!(
+                w,
+                "engine: rapier3d-f64, dt {} s, {} substep(s), contact {} Hz zeta {}, {:?} base, friction {}, restitution {}, {:?} frame",
+                si.dt, si.substeps, si.contact_hz, si.contact_damping, si.geometry, si.friction, si.restitution, si.frame
+            );
+        }
+        Engine::Ode => {
+            let rule = match opts.landing {
+                LandingRule::Housner => "Housner (angular momentum about the new edge)".to_string(),
+                LandingRule::Restitution(e) => format!("restitution e = {e}"),
+            };
+            let _ = writeln!(w, "engine: direct integration (Dormand-Prince 5(4), events), landing rule {rule}, output every {} s", opts.sim.dt);
+        }
+    }
+    let _ = writeln!(w, "ground: {}", ground.describe());
+    let _ = writeln!(
+        w,
+        "body: M = {:.6e} kg, CG {:.3} m, J_O = {:.6e} kg m^2 about an edge, excited M_e = {:.6e} kg at {:.3} m; Housner ratio {:.4}{}",
+        m.body_mass,
+        m.body_cg_height,
+        m.inertia_about_edge(),
+        m.excited_mass,
+        m.excited_cg_height,
+        m.housner_ratio(),
+        if m.housner_ratio() <= 0.0 { " (plastic landings are dead stops)" } else { "" }
+    );
+    if let Some(o) = &m.oscillator {
+        let _ = writeln!(
+            w,
+            "oscillator: {:?}, m = {:.6e} kg at {:.3} m, T = {} s, h = {}",
+            o.mode, o.mass, o.height, o.period, o.damping_ratio
+        );
+    }
+    if let Model::Tank(_) = model {
+        if m.pivot_load > 0.0 {
+            let _ = writeln!(
+                w,
+                "pivot load: {:.4e} N (the liquid that does not rock, at the pivot)",
+                m.pivot_load
+            );
+        } else {
+            let _ = writeln!(w, "pivot load: off");
+        }
+    }
+    let ev = &out.events;
+    let r = &out.report;
+    match ev.onset {
+        None => {
+            let _ = writeln!(w, "\n{}", no_uplift_message(opts, out));
+        }
+        Some(o) => {
+            let _ = writeln!(
+                w,
+                "\nonset: t = {:.4} s, the {} edge lifts (pivot {})",
+                o.t,
+                o.edge.name(),
+                o.pivot.name()
+            );
+        }
+    }
+    let _ = writeln!(
+        w,
+        "max uplift: left {:.3} mm, right {:.3} mm",
+        r.max_uplift_left * 1e3,
+        r.max_uplift_right * 1e3
+    );
+    if !ev.landings.is_empty() {
+        let _ = writeln!(w, "\nlandings ({}):", ev.landings.len());
+        let _ = writeln!(
+            w,
+            "{:>4} {:>9} {:>6} {:>14} {:>14} {:>9}",
+            "n", "t s", "edge", "omega- rad/s", "omega+ rad/s", "e_eff"
+        );
+        for (i, l) in ev.landings.iter().enumerate().take(40) {
+            let _ = writeln!(
+                w,
+                "{:>4} {:>9.4} {:>6} {:>14.6e} {:>14.6e} {:>9.4}",
+                i + 1,
+                l.t,
+                l.edge.name(),
+                l.omega_before,
+                l.omega_after,
+                l.restitution()
+            );
+        }
+        if ev.landings.len() > 40 {
+            let _ = writeln!(w, "  ... {} more (see --json)", ev.landings.len() - 40);
+        }
+    }
+    if ev.hops.is_empty() {
+        let _ = writeln!(w, "hops: none");
+    } else {
+        let _ = writeln!(
+            w,
+            "hops ({}): first at {:.4} s for {:.4} s, {:.3} mm",
+            ev.hops.len(),
+            ev.hops[0].t,
+            ev.hops[0].duration,
+            ev.hops[0].height * 1e3
+        );
+    }
+    if !ev.tension.is_empty() {
+        let _ = writeln!(
+            w,
+            "pivot in tension (direct integration keeps it down) {} time(s), first at {:.4} s",
+            ev.tension.len(),
+            ev.tension[0]
+        );
+    }
+    if let Some(sl) = out.max_slip {
+        let _ = writeln!(w, "largest slip of the base: {:.3} mm", sl * 1e3);
+    }
+    if !r.peaks.is_empty() {
+        let _ = writeln!(
+            w,
+            "\npeak filtered angular acceleration between landings ({} Hz, order {}, impulses {}):",
+            r.filter.cutoff_hz,
+            r.filter.order,
+            match r.filter.impulses {
+                Impulses::Include => "included",
+                Impulses::Exclude => "excluded",
+            }
+        );
+        let _ = writeln!(
+            w,
+            "{:>8} {:>9} {:>12} {:>8} {:>14} {:>14}",
+            "after n", "t s", "rad/s^2", "S(t)", "Eq.16 rad/s^2", "model rad/s^2"
+        );
+        for p in r.peaks.iter().take(40) {
+            let f = |v: Option<f64>| v.map_or("no rocking".to_string(), |x| format!("{x:.4}"));
+            let _ = writeln!(
+                w,
+                "{:>8} {:>9.4} {:>12.4} {:>8.3} {:>14} {:>14}",
+                p.landing,
+                p.t,
+                p.theta_ddot_filtered,
+                p.s_ratio,
+                f(p.estimate),
+                f(p.estimate_model)
+            );
+        }
+    }
+    let _ = writeln!(
+        w,
+        "\nmax filtered angular acceleration {:.4} rad/s^2; bulging: effective S = {:.3} (peak |x1'' + z''| / zmax) vs anchored S = {:.3}",
+        r.max_theta_ddot_filtered, r.effective_s, r.final_s
+    );
+    s
+}
+
+/// Writes every probe per step; the file appears under its name only when complete.
+pub fn write_csv(path: &Path, out: &Outcome) -> Result<()> {
+    let s = &out.series;
+    let r = &out.report;
+    let tmp = tmp_path(path);
+    {
+        let f = std::fs::File::create(&tmp)?;
+        let mut w = std::io::BufWriter::new(f);
+        writeln!(
+            w,
+            "t_s,ground_accel_mps2,theta_rad,omega_radps,theta_ddot_radps2,theta_ddot_smooth_radps2,theta_ddot_filtered_radps2,uplift_left_m,uplift_right_m,bulging_disp_m,bulging_abs_accel_mps2,base_shear_N,reaction_N,support_code,s_ratio,estimate_radps2,estimate_model_radps2"
+        )?;
+        for i in 0..s.len() {
+            writeln!(
+                w,
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                s.t[i],
+                s.ground_accel[i],
+                s.theta[i],
+                s.omega[i],
+                s.theta_ddot[i],
+                s.theta_ddot_smooth[i],
+                r.theta_ddot_filtered[i],
+                s.uplift_left[i],
+                s.uplift_right[i],
+                s.bulging_disp[i],
+                s.bulging_abs_accel[i],
+                s.base_shear[i],
+                s.reaction[i],
+                s.support[i].code(),
+                r.s_ratio[i],
+                r.estimate[i],
+                r.estimate_model[i]
+            )?;
+        }
+        w.flush()?;
+    }
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}
+
+/// A temporary sibling of `path` for atomic writes.
+pub fn tmp_path(path: &Path) -> PathBuf {
+    let mut name = path
+        .file_name()
+        .map(|n| n.to_os_string())
+        .unwrap_or_default();
+    name.push(".partial");
+    path.with_file_name(name)
+}

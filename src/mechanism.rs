@@ -1,0 +1,304 @@
+//! The planar rigid mechanism that is actually simulated, derived from a model file.
+//!
+//! Both engines (the Rapier scene in [`crate::sim`] and the direct integrator in
+//! [`crate::ode`]) consume this one plain description, so a difference between them is a
+//! difference of engines, never of inputs.
+//!
+//! The mechanism is a rigid body standing on two edges at `x = -b` and `x = +b` (the body's
+//! centre line is `x = 0`), with an optional oscillator (the paper's spring-mass system):
+//!
+//! - [`OscillatorMode::Riding`]: the paper's 2DOF model (Section 2, Eq. 1): the mass `m_1`
+//!   slides along the body's own horizontal axis at height `H_1`, with its weight and rigid
+//!   inertia `I_1`, and feels the ground acceleration.
+//! - [`OscillatorMode::Horizontal`]: the tank analogue of `shared/design/model.md`: the bulging
+//!   mass `m_b` moves horizontally only, has no weight (Eq. 7 has no `m_b g` moment) and no
+//!   rigid rotational inertia (it is "replaced by `m_r`"), is tied by the spring to the body's
+//!   centre line at height `H_b`, and feels the ground acceleration.
+//!
+//! The body carries its whole weight; only the parts listed as *excited* feel the horizontal
+//! ground acceleration (for the tank: shell, roof and bottom, not the rocking fluid, as in
+//! Eq. 7 and 9a). A vertical load can be carried at the current pivot (the liquid that does not
+//! rock, resting on the part of the bottom plate that stays on the ground): it adds to the
+//! reaction and has no moment about the pivot.
+
+use std::f64::consts::PI;
+
+use crate::model::{BlockModel, Model, TankModel, TwoDofModel};
+
+/// How the oscillator mass is attached (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OscillatorMode {
+    /// Slides along the body's own x axis at height `H_1`, with weight and rigid inertia
+    /// (paper Eq. 1).
+    Riding,
+    /// Moves horizontally only, no weight, no rigid inertia; spring tied to the body at `H_1`.
+    Horizontal,
+}
+
+/// The spring-mass system of the mechanism.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Oscillator {
+    /// Attachment mode.
+    pub mode: OscillatorMode,
+    /// Mass `m_1` (`m_b` for the tank), kg.
+    pub mass: f64,
+    /// Height of the mass (riding) or of the spring's attachment (horizontal), `H_1`, m.
+    pub height: f64,
+    /// Rigid inertia about its own CG, kg m^2 (riding only; zero for horizontal).
+    pub inertia: f64,
+    /// Natural period on a fixed base `T_1` (`T_b`), s.
+    pub period: f64,
+    /// Damping ratio `h_1` (`h_b`).
+    pub damping_ratio: f64,
+}
+
+impl Oscillator {
+    /// Spring constant `k = 4 pi^2 m / T^2`, N/m.
+    pub fn stiffness(&self) -> f64 {
+        4.0 * PI * PI * self.mass / (self.period * self.period)
+    }
+    /// Viscous damping coefficient `c = 2 h sqrt(k m)`, N s/m.
+    pub fn damping(&self) -> f64 {
+        2.0 * self.damping_ratio * (self.stiffness() * self.mass).sqrt()
+    }
+    /// Does the mass weigh on the mechanism?
+    pub fn has_weight(&self) -> bool {
+        self.mode == OscillatorMode::Riding
+    }
+}
+
+/// Initial state of a run (both engines).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InitialState {
+    /// Rotation, rad (positive: pivoting on the left edge, right edge lifted).
+    pub theta: f64,
+    /// Angular velocity, rad/s.
+    pub omega: f64,
+    /// Oscillator coordinate (`x_1` riding, `X_b` horizontal), m.
+    pub q: f64,
+    /// Its rate, m/s.
+    pub q_dot: f64,
+}
+
+/// Options for building the tank analogue.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TankOptions {
+    /// Ratio of uplift width to diameter selecting the effective masses (must be tabulated).
+    pub uplift_width: f64,
+    /// Horizontal analogue (default) or the literal 2DOF mapping with the bulging mass riding.
+    pub mode: OscillatorMode,
+    /// Carry the liquid that does not rock as a vertical load at the pivot.
+    pub pivot_load: bool,
+}
+
+/// A planar rigid mechanism on two edges (see the module docs). SI units; heights are
+/// measured from the bottom (the foundation top when flat).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Mechanism {
+    /// Display name.
+    pub name: String,
+    /// Gravitational acceleration, m/s^2.
+    pub g: f64,
+    /// Half the base width `b`: the edges are at `x = -b` (left) and `x = +b` (right), m.
+    pub half_width: f64,
+    /// Height of the body (drawing, collider), m.
+    pub body_height: f64,
+    /// Depth out of the plane (collider), m.
+    pub depth: f64,
+    /// Mass of the rigid body `M` (all of it weighs), kg.
+    pub body_mass: f64,
+    /// Height of the body's centre of gravity `H_c`, m (on the centre line).
+    pub body_cg_height: f64,
+    /// Moment of inertia of the body about its CG (axis normal to the plane), kg m^2.
+    pub body_inertia: f64,
+    /// Mass of the parts of the body that feel the ground acceleration `M_e`, kg.
+    pub excited_mass: f64,
+    /// Height of their centre of gravity `H_e`, m.
+    pub excited_cg_height: f64,
+    /// The spring-mass system, if any.
+    pub oscillator: Option<Oscillator>,
+    /// Vertical load carried at the pivot, N (zero when off).
+    pub pivot_load: f64,
+}
+
+impl Mechanism {
+    /// Moment of inertia of the body about an edge, `J_O = I_c + M (b^2 + H_c^2)`, kg m^2.
+    pub fn inertia_about_edge(&self) -> f64 {
+        self.body_inertia + self.body_mass * (self.half_width.powi(2) + self.body_cg_height.powi(2))
+    }
+
+    /// Housner's ratio of angular velocities after and before a landing for the body plus a
+    /// riding oscillator at rest, `1 - 2 M b^2 / J_O` generalised: angular momentum about the
+    /// new edge conserved (see [`crate::ode`]). Negative: a plastic landing is a dead stop.
+    pub fn housner_ratio(&self) -> f64 {
+        let b = self.half_width;
+        let (mut before, mut after) = (
+            self.body_inertia + self.body_mass * (self.body_cg_height.powi(2) - b * b),
+            self.inertia_about_edge(),
+        );
+        if let Some(o) = self.oscillator.filter(|o| o.mode == OscillatorMode::Riding) {
+            before += o.inertia + o.mass * (o.height.powi(2) - b * b);
+            after += o.inertia + o.mass * (o.height.powi(2) + b * b);
+        }
+        before / after
+    }
+
+    /// A uniform rigid block: every part weighs and feels the ground.
+    pub fn block(m: &BlockModel) -> Self {
+        let mass = m.mass();
+        Mechanism {
+            name: m.name.clone(),
+            g: m.g,
+            half_width: m.width / 2.0,
+            body_height: m.height,
+            depth: m.depth,
+            body_mass: mass,
+            body_cg_height: m.height / 2.0,
+            body_inertia: mass * (m.width.powi(2) + m.height.powi(2)) / 12.0,
+            excited_mass: mass,
+            excited_cg_height: m.height / 2.0,
+            oscillator: None,
+            pivot_load: 0.0,
+        }
+    }
+
+    /// The paper's 2DOF model (Section 2): a riding spring mass.
+    pub fn twodof(m: &TwoDofModel) -> Self {
+        Mechanism {
+            name: m.name.clone(),
+            g: m.g,
+            half_width: m.width / 2.0,
+            body_height: m.height,
+            depth: m.depth,
+            body_mass: m.m_2,
+            body_cg_height: m.h_2,
+            body_inertia: m.i_2,
+            excited_mass: m.m_2,
+            excited_cg_height: m.h_2,
+            oscillator: Some(Oscillator {
+                mode: OscillatorMode::Riding,
+                mass: m.m_1,
+                height: m.h_1,
+                inertia: m.i_1,
+                period: m.t_1,
+                damping_ratio: m.h_damping,
+            }),
+            pivot_load: 0.0,
+        }
+    }
+
+    /// The tank analogue for one tabulated uplift width (see the module docs and
+    /// `shared/design/model.md`): body = shell + roof + bottom plate + rocking fluid `m_r`;
+    /// excited = shell + roof + bottom plate; oscillator = bulging mass `m_b` at `H_b`.
+    ///
+    /// The pivot load, when on, is the liquid weight the body and the oscillator do not carry,
+    /// so that the total vertical load is Eq. (19b)'s `(m_l + m_rf + m_sh + m_bp) g`:
+    /// `(m_l - m_r) g` for the horizontal analogue (whose bulging mass has no weight) and
+    /// `(m_l - m_r - m_b) g` when the bulging mass rides with its weight.
+    ///
+    /// Returns `None` if `uplift_width` is not tabulated.
+    pub fn tank(t: &TankModel, opts: &TankOptions) -> Option<Self> {
+        let case = t.uplift_case(opts.uplift_width)?;
+        let d = t.diameter;
+        // (mass, CG height, inertia about own CG)
+        let mut parts = vec![
+            (t.shell.mass, t.shell.height, t.shell.inertia),
+            // Bottom plate: a thin disc at height 0 (inertia about a diameter m D^2 / 16).
+            (t.bottom_mass, 0.0, t.bottom_mass * d * d / 16.0),
+        ];
+        if let Some(r) = &t.roof {
+            parts.push((r.mass, r.height, r.inertia));
+        }
+        let (m_e, h_e, _) = combine(&parts);
+        parts.push((case.m_r, case.h_r, case.i_r));
+        let (m, h_c, i_c) = combine(&parts);
+        let load_mass = match opts.mode {
+            OscillatorMode::Horizontal => t.fluid_mass - case.m_r,
+            OscillatorMode::Riding => t.fluid_mass - case.m_r - t.bulging.mass,
+        };
+        Some(Mechanism {
+            name: format!("{} (uplift width {} %)", t.name, opts.uplift_width * 100.0),
+            g: t.g,
+            half_width: d / 2.0,
+            body_height: t.shell_height,
+            depth: d,
+            body_mass: m,
+            body_cg_height: h_c,
+            body_inertia: i_c,
+            excited_mass: m_e,
+            excited_cg_height: h_e,
+            oscillator: Some(Oscillator {
+                mode: opts.mode,
+                mass: t.bulging.mass,
+                height: t.bulging.height,
+                inertia: 0.0,
+                period: t.bulging.period,
+                damping_ratio: t.bulging.damping,
+            }),
+            pivot_load: if opts.pivot_load {
+                load_mass.max(0.0) * t.g
+            } else {
+                0.0
+            },
+        })
+    }
+
+    /// Builds the mechanism of any model kind; `tank` options apply to tank models only.
+    pub fn from_model(model: &Model, tank: &TankOptions) -> Option<Self> {
+        match model {
+            Model::Tank(t) => Mechanism::tank(t, tank),
+            Model::Block(b) => Some(Mechanism::block(b)),
+            Model::TwoDof(m) => Some(Mechanism::twodof(m)),
+        }
+    }
+
+    /// Total weight on the foundation at rest, N (body, riding oscillator, pivot load).
+    pub fn total_weight(&self) -> f64 {
+        let osc = self
+            .oscillator
+            .filter(Oscillator::has_weight)
+            .map_or(0.0, |o| o.mass);
+        (self.body_mass + osc) * self.g + self.pivot_load
+    }
+}
+
+/// Mass, CG height and inertia about the common CG of parts on one vertical line.
+fn combine(parts: &[(f64, f64, f64)]) -> (f64, f64, f64) {
+    let m: f64 = parts.iter().map(|p| p.0).sum();
+    let h = parts.iter().map(|p| p.0 * p.1).sum::<f64>() / m;
+    let i = parts
+        .iter()
+        .map(|p| p.2 + p.0 * (p.1 - h).powi(2))
+        .sum::<f64>();
+    (m, h, i)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn uniform_block_housner_ratio() {
+        let b = BlockModel {
+            name: "b".into(),
+            g: 9.81,
+            width: 1.0,
+            height: 4.0,
+            depth: 1.0,
+            density: 2000.0,
+        };
+        let m = Mechanism::block(&b);
+        let alpha = b.alpha();
+        // Housner: r = 1 - 1.5 sin^2(alpha) for a uniform block; 0.911765 for 1 x 4.
+        let expected = 1.0 - 1.5 * alpha.sin().powi(2);
+        assert!((m.housner_ratio() - expected).abs() < 1e-12);
+        assert!((m.inertia_about_edge() - b.inertia_about_edge()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn combine_is_the_parallel_axis_theorem() {
+        let (m, h, i) = combine(&[(1.0, 0.0, 0.0), (1.0, 2.0, 0.0)]);
+        assert_eq!((m, h, i), (2.0, 1.0, 2.0));
+    }
+}

@@ -1,0 +1,254 @@
+//! A run's report: the filtered angular acceleration, the peaks between landings next to the
+//! closed-form estimates, the effective magnification of the bulging mass.
+//!
+//! The estimate at a peak uses `S(t)`: the peak absolute acceleration of the anchored bulging
+//! oscillator `(T_b, h_b)` under the same ground motion from its start to `t`, divided by the
+//! peak ground acceleration (the magnification growth of paper Fig. 9 for a harmonic input,
+//! exact; the Nigam-Jennings recursion for any other input). With it:
+//! - `estimate`: Eq. (16) with the paper's parameters (tank models; dead weight included), at
+//!   the run's uplift width;
+//! - `estimate_model`: the same closed form re-derived for the mechanism actually simulated
+//!   ([`crate::analytic::mechanism_estimate`]).
+
+use serde::Serialize;
+
+use crate::analytic::{self, Parameters, Rocking};
+use crate::excitation::GroundMotion;
+use crate::magnification::{response_to_samples, Sdof};
+use crate::mechanism::Mechanism;
+use crate::model::TankModel;
+use crate::probe::{Events, Series};
+use crate::signal::Butterworth;
+
+/// Which angular acceleration is filtered.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Impulses {
+    /// The raw angular acceleration with the landing impulses (as the paper's FE result).
+    Include,
+    /// The angular acceleration with the landing impulses taken out.
+    Exclude,
+}
+
+/// Filter settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FilterSettings {
+    /// Cut-off frequency, Hz (the paper: 3 Hz).
+    pub cutoff_hz: f64,
+    /// Butterworth order.
+    pub order: usize,
+    /// With or without the landing impulses.
+    pub impulses: Impulses,
+}
+
+impl Default for FilterSettings {
+    fn default() -> Self {
+        FilterSettings {
+            cutoff_hz: 3.0,
+            order: 4,
+            impulses: Impulses::Include,
+        }
+    }
+}
+
+/// The peak filtered angular acceleration between two consecutive landings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Peak {
+    /// Number of landings before this interval (0: from onset to the first landing).
+    pub landing: usize,
+    /// Time of the peak, s.
+    pub t: f64,
+    /// Peak of |filtered angular acceleration|, rad/s^2.
+    pub theta_ddot_filtered: f64,
+    /// `S(t)` used for the estimates.
+    pub s_ratio: f64,
+    /// Eq. (16) with the paper's parameters, rad/s^2 (None: no rocking predicted).
+    pub estimate: Option<f64>,
+    /// The closed form with the simulated mechanism's own parameters, rad/s^2.
+    pub estimate_model: Option<f64>,
+}
+
+/// Everything a run reports besides its raw series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    /// The filtered angular acceleration, one per sample, rad/s^2.
+    pub theta_ddot_filtered: Vec<f64>,
+    /// `S(t)` per sample.
+    pub s_ratio: Vec<f64>,
+    /// Eq. (16) at `S(t)` per sample (0 where no rocking is predicted), rad/s^2.
+    pub estimate: Vec<f64>,
+    /// The mechanism's closed form at `S(t)` per sample, rad/s^2.
+    pub estimate_model: Vec<f64>,
+    /// Peaks between landings.
+    pub peaks: Vec<Peak>,
+    /// Largest uplift of the left edge, m.
+    pub max_uplift_left: f64,
+    /// Largest uplift of the right edge, m.
+    pub max_uplift_right: f64,
+    /// Largest |filtered angular acceleration|, rad/s^2.
+    pub max_theta_ddot_filtered: f64,
+    /// Peak |bulging absolute acceleration| / peak ground acceleration.
+    pub effective_s: f64,
+    /// The anchored SDOF's `S` at the end of the run (what the closed form would take).
+    pub final_s: f64,
+    /// Peak ground acceleration, m/s^2.
+    pub zmax: f64,
+    /// Filter used.
+    pub filter: FilterSettings,
+}
+
+/// `S(t)` on the sample times of `t` for the bulging oscillator `(period, damping)`.
+pub fn s_history(ground: &GroundMotion, period: f64, damping: f64, t: &[f64]) -> Vec<f64> {
+    let zmax = ground.peak();
+    if t.is_empty() || zmax == 0.0 {
+        return vec![0.0; t.len()];
+    }
+    let abs: Vec<f64> = match ground {
+        GroundMotion::Harmonic {
+            amplitude,
+            period: td,
+            start,
+            duration,
+            ..
+        } => {
+            let sdof = Sdof::new(period, damping, *td).ok();
+            t.iter()
+                .map(|&ti| {
+                    let tau = ti - start;
+                    match &sdof {
+                        Some(s) if tau > 0.0 && tau <= *duration => {
+                            amplitude * s.state(tau).abs_accel
+                        }
+                        // After the sine stops the oscillator rings down: the running peak
+                        // (below) keeps the value reached.
+                        _ => 0.0,
+                    }
+                })
+                .collect()
+        }
+        _ => {
+            let dt = if t.len() > 1 { t[1] - t[0] } else { 1e-3 };
+            let samples: Vec<f64> = t.iter().map(|&ti| ground.accel(ti)).collect();
+            response_to_samples(&samples, dt, period, damping)
+        }
+    };
+    let mut peak: f64 = 0.0;
+    abs.iter()
+        .map(|a| {
+            peak = peak.max(a.abs());
+            peak / zmax
+        })
+        .collect()
+}
+
+/// Builds the report of one run.
+///
+/// `tank` and `uplift_width` select the paper's Eq. (16) parameters when the model is a tank.
+pub fn build(
+    series: &Series,
+    events: &Events,
+    mech: &Mechanism,
+    ground: &GroundMotion,
+    tank: Option<(&TankModel, f64)>,
+    filter: FilterSettings,
+) -> Result<Report, crate::error::ArgError> {
+    let n = series.len();
+    let dt = series.dt();
+    let source = match filter.impulses {
+        Impulses::Include => &series.theta_ddot,
+        Impulses::Exclude => &series.theta_ddot_smooth,
+    };
+    let filtered = if n > 8 && dt > 0.0 {
+        Butterworth::lowpass(filter.order, filter.cutoff_hz, 1.0 / dt)?.filtfilt(source)
+    } else {
+        source.clone()
+    };
+    let zmax = ground.peak();
+    let (tb, hb) = mech
+        .oscillator
+        .map_or((0.0, 0.0), |o| (o.period, o.damping_ratio));
+    let s_ratio = if tb > 0.0 {
+        s_history(ground, tb, hb, &series.t)
+    } else {
+        vec![0.0; n]
+    };
+    let params = tank.and_then(|(t, w)| Parameters::from_tank(t, w, true));
+    let eq16 = |s: f64| -> Option<f64> {
+        match &params {
+            Some(p) => analytic::estimate(p, s, zmax).theta_ddot(),
+            None => rock(analytic::mechanism_estimate(mech, s, zmax)),
+        }
+    };
+    let model = |s: f64| rock(analytic::mechanism_estimate(mech, s, zmax));
+    let estimate: Vec<f64> = s_ratio.iter().map(|&s| eq16(s).unwrap_or(0.0)).collect();
+    let estimate_model: Vec<f64> = s_ratio.iter().map(|&s| model(s).unwrap_or(0.0)).collect();
+
+    // Intervals: onset -> landing 1 -> landing 2 -> ... -> end.
+    let mut peaks = Vec::new();
+    if let Some(onset) = events.onset {
+        let mut bounds = vec![onset.t];
+        bounds.extend(events.landings.iter().map(|l| l.t).filter(|&t| t > onset.t));
+        bounds.push(series.t.last().copied().unwrap_or(onset.t));
+        for (k, w) in bounds.windows(2).enumerate() {
+            let (i0, i1) = (index_of(series, w[0]), index_of(series, w[1]));
+            if i1 <= i0 {
+                continue;
+            }
+            let (mut best, mut at) = (0.0f64, i0);
+            for i in i0..=i1.min(n - 1) {
+                if filtered[i].abs() > best {
+                    best = filtered[i].abs();
+                    at = i;
+                }
+            }
+            let s = s_ratio[at];
+            peaks.push(Peak {
+                landing: k,
+                t: series.t[at],
+                theta_ddot_filtered: best,
+                s_ratio: s,
+                estimate: eq16(s),
+                estimate_model: model(s),
+            });
+        }
+    }
+    let max_abs = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let max_pos = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(*x));
+    Ok(Report {
+        max_uplift_left: max_pos(&series.uplift_left),
+        max_uplift_right: max_pos(&series.uplift_right),
+        max_theta_ddot_filtered: if events.onset.is_some() {
+            max_abs(&filtered)
+        } else {
+            0.0
+        },
+        effective_s: if zmax > 0.0 {
+            max_abs(&series.bulging_abs_accel) / zmax
+        } else {
+            0.0
+        },
+        final_s: s_ratio.last().copied().unwrap_or(0.0),
+        theta_ddot_filtered: filtered,
+        s_ratio,
+        estimate,
+        estimate_model,
+        peaks,
+        zmax,
+        filter,
+    })
+}
+
+fn rock(r: Rocking) -> Option<f64> {
+    match r {
+        Rocking::Rocks(x) => Some(x),
+        _ => None,
+    }
+}
+
+fn index_of(s: &Series, t: f64) -> usize {
+    let dt = s.dt();
+    if dt <= 0.0 {
+        return 0;
+    }
+    (((t - s.t[0]) / dt).round().max(0.0) as usize).min(s.len().saturating_sub(1))
+}

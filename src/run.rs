@@ -1,0 +1,173 @@
+//! One run, end to end: model -> mechanism -> engine (Rapier or direct integration) -> events
+//! -> report. The command line and the tests call this.
+
+use serde::Serialize;
+
+use crate::excitation::GroundMotion;
+use crate::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
+use crate::model::Model;
+use crate::ode::{self, LandingRule, OdeSettings};
+use crate::probe::{Events, Series};
+use crate::report::{self, FilterSettings, Report};
+use crate::sim::{self, SimSettings};
+
+/// Which engine integrates the mechanism.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Engine {
+    /// The Rapier scene ([`crate::sim`]).
+    Rapier,
+    /// The direct integrator ([`crate::ode`]).
+    Ode,
+}
+
+/// Everything that selects a run besides the model and the ground motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    /// Engine.
+    pub engine: Engine,
+    /// Rapier settings (also gives the output interval of the direct integrator: `dt`).
+    pub sim: SimSettings,
+    /// Landing rule of the direct integrator.
+    pub landing: LandingRule,
+    /// Tank analogue options (tank models only).
+    pub tank: TankOptions,
+    /// Filter of the angular acceleration.
+    pub filter: FilterSettings,
+    /// Initial state.
+    pub init: InitialState,
+    /// End time, s.
+    pub end: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            engine: Engine::Rapier,
+            sim: SimSettings::default(),
+            landing: LandingRule::Housner,
+            tank: TankOptions {
+                uplift_width: 0.04,
+                mode: OscillatorMode::Horizontal,
+                pivot_load: true,
+            },
+            filter: FilterSettings::default(),
+            init: InitialState::default(),
+            end: 5.0,
+        }
+    }
+}
+
+/// An error of a run.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The uplift width is not tabulated in the tank model.
+    #[error("uplift width {width} is not tabulated in the model (tabulated: {tabulated})")]
+    UpliftWidth {
+        /// Asked for.
+        width: f64,
+        /// What the model has.
+        tabulated: String,
+    },
+    /// The Rapier engine failed.
+    #[error(transparent)]
+    Sim(#[from] sim::SimError),
+    /// The direct integrator failed.
+    #[error(transparent)]
+    Ode(#[from] ode::OdeError),
+    /// A bad filter or other argument.
+    #[error(transparent)]
+    Arg(#[from] crate::error::ArgError),
+    /// The end time is not positive.
+    #[error("the end time must be positive, got {0} s")]
+    End(f64),
+}
+
+/// The outcome of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The mechanism that was simulated.
+    pub mechanism: Mechanism,
+    /// Probes.
+    pub series: Series,
+    /// Events.
+    pub events: Events,
+    /// Filtered acceleration, peaks and estimates.
+    pub report: Report,
+    /// Largest slip of the base, m (Rapier only).
+    pub max_slip: Option<f64>,
+    /// Steps taken (Rapier) or samples written (direct integration).
+    pub steps: usize,
+}
+
+impl Outcome {
+    /// Did the body leave the ground at all?
+    pub fn rocked(&self) -> bool {
+        self.events.onset.is_some()
+    }
+}
+
+/// Builds the mechanism of `model` under `opts`.
+pub fn mechanism(model: &Model, opts: &RunOptions) -> Result<Mechanism, RunError> {
+    Mechanism::from_model(model, &opts.tank).ok_or_else(|| {
+        let tabulated = match model {
+            Model::Tank(t) => t
+                .width_ratios()
+                .iter()
+                .map(|w| w.to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+            _ => String::new(),
+        };
+        RunError::UpliftWidth {
+            width: opts.tank.uplift_width,
+            tabulated,
+        }
+    })
+}
+
+/// Runs `model` under `ground`. `progress` receives the simulated time now and then.
+pub fn run(
+    model: &Model,
+    ground: &GroundMotion,
+    opts: &RunOptions,
+    progress: impl FnMut(f64),
+) -> Result<Outcome, RunError> {
+    if !(opts.end.is_finite() && opts.end > 0.0) {
+        return Err(RunError::End(opts.end));
+    }
+    let mech = mechanism(model, opts)?;
+    let (mut series, events, max_slip, steps) = match opts.engine {
+        Engine::Rapier => {
+            let r = sim::run(&mech, ground, &opts.sim, opts.init, opts.end, progress)?;
+            let ev = crate::events::detect(&r.series, opts.sim.uplift_threshold);
+            (r.series, ev, Some(r.max_slip), r.steps)
+        }
+        Engine::Ode => {
+            let settings = OdeSettings {
+                output_dt: opts.sim.dt,
+                landing: opts.landing,
+                ..OdeSettings::default()
+            };
+            let r = ode::simulate(&mech, ground, opts.init, opts.end, &settings)?;
+            let n = r.series.len();
+            (r.series, r.events, None, n)
+        }
+    };
+    if opts.engine == Engine::Rapier {
+        crate::events::remove_impulses(&mut series, &events);
+    }
+    let tank = match model {
+        Model::Tank(t) => Some((t, opts.tank.uplift_width)),
+        _ => None,
+    };
+    let report = report::build(&series, &events, &mech, ground, tank, opts.filter)?;
+    Ok(Outcome {
+        mechanism: mech,
+        series,
+        events,
+        report,
+        max_slip,
+        steps,
+    })
+}

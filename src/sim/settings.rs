@@ -1,0 +1,80 @@
+//! Every integration and contact setting of the Rapier scene, in one place.
+
+use serde::Serialize;
+
+/// The contact geometry of the body's base.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactGeometry {
+    /// A box: its bottom face has four corners at `x = +-b`, `z = +-depth/2`. The edges in the
+    /// excitation plane are exact lines of contact.
+    Cuboid,
+    /// parry's cylinder primitive (its flat cap is approximated by an inscribed square whose
+    /// azimuth follows the contact: see `shared/design/rapier-notes.md`).
+    Cylinder,
+    /// A convex hull of an `n`-gon prism with vertices at azimuth 0 and 180 degrees, i.e. on the
+    /// two rim points of the excitation plane.
+    Hull(u32),
+}
+
+/// Which frame the scene is built in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Frame {
+    /// Fixed foundation; the ground acceleration is the pseudo-force `-m z''` applied only to
+    /// the parts that feel it (needed for the tank analogue's rocking fluid).
+    Ground,
+    /// A kinematic foundation moving with the ground velocity; every part feels the ground
+    /// through the contact (use to check the ground-frame build).
+    Inertial,
+}
+
+/// Integration and contact settings of the Rapier scene.
+///
+/// Note: the spring of the oscillator is an explicit force recomputed at every step, which is
+/// exact to second order only with one solver substep (the force is held over a step), so
+/// accuracy comes from a short `dt` with `substeps = 1` rather than from substeps.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SimSettings {
+    /// Time step, s.
+    pub dt: f64,
+    /// Solver substeps per step (`num_solver_iterations`).
+    pub substeps: usize,
+    /// Natural frequency of the soft contact against the foundation, Hz. A resting load sinks
+    /// by about `g / (2 pi f)^2`.
+    pub contact_hz: f64,
+    /// Damping ratio of the soft contact.
+    pub contact_damping: f64,
+    /// Distance at which speculative contacts are generated, m (absolute).
+    pub prediction_distance: f64,
+    /// Contact geometry of the base.
+    pub geometry: ContactGeometry,
+    /// Coulomb friction coefficient (combined with the foundation's by Max).
+    pub friction: f64,
+    /// Restitution coefficient set on the colliders (combined by Max).
+    pub restitution: f64,
+    /// Frame of the scene.
+    pub frame: Frame,
+    /// Lift of a rim point above which the edge counts as off the ground, m.
+    pub uplift_threshold: f64,
+    /// Anchor the body (a fixed body: no rocking, no sliding), to check the oscillator alone.
+    pub anchored: bool,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        SimSettings {
+            dt: 1e-4,
+            substeps: 1,
+            contact_hz: 1000.0,
+            contact_damping: 1.0,
+            prediction_distance: 2e-3,
+            geometry: ContactGeometry::Cuboid,
+            friction: 1.0,
+            restitution: 0.0,
+            frame: Frame::Ground,
+            uplift_threshold: 1e-4,
+            anchored: false,
+        }
+    }
+}

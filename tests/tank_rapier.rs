@@ -1,0 +1,192 @@
+//! The paper's tank in Rapier: the anchored bulging oscillator against the exact SDOF growth,
+//! reciprocal uplift under the FE protocol, the analogue against its direct integration.
+
+mod common;
+
+use tankrock::excitation::GroundMotion;
+use tankrock::magnification::Sdof;
+use tankrock::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
+use tankrock::ode::{self, OdeSettings};
+use tankrock::sim::{self, SimSettings};
+
+fn analogue(pivot_load: bool) -> Mechanism {
+    Mechanism::tank(
+        &common::tank(),
+        &TankOptions {
+            uplift_width: 0.04,
+            mode: OscillatorMode::Horizontal,
+            pivot_load,
+        },
+    )
+    .unwrap()
+}
+
+/// With the tank anchored, the bulging mass on its spring is the SDOF oscillator of Fig. 9:
+/// its peak absolute acceleration after each of 10 resonant cycles must match the exact
+/// closed form within 1 %.
+///
+/// Why 1 % is honest: the explicit spring force in a symplectic Euler step has a period error
+/// of (w dt)^2 / 24 = 2.5e-8 and no numerical damping, so the growth is reproduced to far
+/// better than 1 %; the peak is sampled every dt = 1e-4 s, which misses it by at most
+/// (w dt)^2 / 2 = 1.2e-6 relative. Rapier's own implicit motor spring loses ~10 % over 10
+/// cycles, and a damping ratio off by 0.1 % (absolute) moves S(10) by 1.5 %.
+#[test]
+fn anchored_tank_reproduces_sdof_growth() {
+    let m = analogue(true);
+    let ground = GroundMotion::harmonic(1.0, 0.4, 0.0, 4.0);
+    let s = SimSettings {
+        anchored: true,
+        ..SimSettings::default()
+    };
+    let r = sim::run(&m, &ground, &s, InitialState::default(), 4.0, |_| {}).unwrap();
+    let exact = Sdof::new(0.4, 0.01, 0.4).unwrap().growth(10);
+    let mut peak: f64 = 0.0;
+    let mut worst: f64 = 0.0;
+    let mut k = 0;
+    for n in 1..=10 {
+        while k < r.series.len() && r.series.t[k] <= n as f64 * 0.4 + 1e-9 {
+            peak = peak.max(r.series.bulging_abs_accel[k].abs());
+            k += 1;
+        }
+        let rel = (peak - exact[n - 1]).abs() / exact[n - 1];
+        worst = worst.max(rel);
+        assert!(
+            rel < 0.01,
+            "cycle {n}: Rapier S = {peak:.5}, exact S = {:.5}, error {:.3} %",
+            exact[n - 1],
+            100.0 * rel
+        );
+    }
+    eprintln!(
+        "anchored SDOF growth: worst error {:.4} % over 10 cycles",
+        100.0 * worst
+    );
+}
+
+/// Under the paper's FE protocol (1 s gravity ramp, then 4 s of a 0.4 s, 1.0 m/s^2 sine) the
+/// tank rocks on alternate edges: both edges lift, by similar amounts, and they take turns
+/// (the FE result: "the left and right bottom edge uplifts reciprocally").
+///
+/// Criterion: each edge lifts more than 5 mm (the direct integration gives 19.6 / 19.4 mm),
+/// the larger maximum is within a factor 1.5 of the smaller, and the pivot changes side at
+/// least 8 times in the 3 s of rocking.
+#[test]
+fn uplift_is_reciprocal_under_the_fe_protocol() {
+    let m = analogue(true);
+    let ground = GroundMotion::fe_protocol(1.0);
+    let s = SimSettings::default();
+    let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
+    let ev = tankrock::events::detect(&r.series, s.uplift_threshold);
+    let l = r.series.uplift_left.iter().fold(0.0f64, |a, b| a.max(*b));
+    let rr = r.series.uplift_right.iter().fold(0.0f64, |a, b| a.max(*b));
+    let switches = ev
+        .uplifts
+        .windows(2)
+        .filter(|w| w[0].edge != w[1].edge)
+        .count();
+    eprintln!(
+        "max uplift left {:.3} mm, right {:.3} mm, {} uplifts, {} side changes",
+        l * 1e3,
+        rr * 1e3,
+        ev.uplifts.len(),
+        switches
+    );
+    assert!(l > 5e-3 && rr > 5e-3, "left {l:.4} m, right {rr:.4} m");
+    assert!(
+        l.max(rr) < 1.5 * l.min(rr),
+        "left {l:.4} m vs right {rr:.4} m"
+    );
+    assert!(switches >= 8, "only {switches} side changes");
+    assert!(
+        ev.hops.is_empty(),
+        "hops with the pivot load: {:?}",
+        ev.hops
+    );
+}
+
+/// The Rapier tank analogue against the direct integration of the same analogue under the FE
+/// protocol: onset time within 0.05 s (an eighth of a cycle) and the largest uplift of each
+/// edge within 15 %.
+///
+/// Why these bounds: the two engines integrate the same equations between landings, but the
+/// landings of this squat tank are dead stops that Rapier resolves through a soft contact
+/// over a few milliseconds, and each new uplift starts from a state that differs by that
+/// much; over 15 landings the maxima drift by up to about 10 % (measured 9 %). The onset is
+/// before any landing and is found by the soft contact letting go (measured 0.027 s later
+/// than the exact moment balance, as the contact must first unload).
+#[test]
+fn rapier_tank_agrees_with_direct_integration() {
+    let m = analogue(true);
+    let ground = GroundMotion::fe_protocol(1.0);
+    let s = SimSettings::default();
+    let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
+    let o = ode::simulate(
+        &m,
+        &ground,
+        InitialState::default(),
+        5.0,
+        &OdeSettings::default(),
+    )
+    .unwrap();
+    let ev = tankrock::events::detect(&r.series, s.uplift_threshold);
+    let (tr, to) = (ev.onset.unwrap().t, o.events.onset.unwrap().t);
+    let mx = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(*b));
+    let (rl, rr) = (mx(&r.series.uplift_left), mx(&r.series.uplift_right));
+    let (ol, or) = (mx(&o.series.uplift_left), mx(&o.series.uplift_right));
+    eprintln!(
+        "onset rapier {tr:.4} s, ode {to:.4} s; uplift L {rl:.5}/{ol:.5} m, R {rr:.5}/{or:.5} m"
+    );
+    assert!(
+        (tr - to).abs() < 0.05,
+        "onset: rapier {tr:.4} s, ode {to:.4} s"
+    );
+    assert!(
+        (rl - ol).abs() < 0.15 * ol,
+        "left uplift: rapier {rl:.5} m, ode {ol:.5} m"
+    );
+    assert!(
+        (rr - or).abs() < 0.15 * or,
+        "right uplift: rapier {rr:.5} m, ode {or:.5} m"
+    );
+}
+
+/// Without the pivot load the analogue's base shear exceeds friction times the weight it
+/// carries (only shell, bottom and rocking fluid weigh on it), so the Rapier tank slides
+/// instead of rocking, and the direct integration (whose pivot cannot slide or lift) reports
+/// the pivot in tension. This is why the pivot load is on by default.
+#[test]
+fn without_pivot_load_the_tank_slides_and_the_pivot_goes_into_tension() {
+    let m = analogue(false);
+    let ground = GroundMotion::fe_protocol(1.0);
+    let s = SimSettings::default();
+    let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
+    let o = ode::simulate(
+        &m,
+        &ground,
+        InitialState::default(),
+        5.0,
+        &OdeSettings::default(),
+    )
+    .unwrap();
+    eprintln!(
+        "no pivot load: slip {:.2} mm, ode tension events {}",
+        r.max_slip * 1e3,
+        o.events.tension.len()
+    );
+    assert!(r.max_slip > 2e-3, "slip {:.4} m", r.max_slip);
+    assert!(!o.events.tension.is_empty());
+    let with = sim::run(
+        &analogue(true),
+        &ground,
+        &s,
+        InitialState::default(),
+        5.0,
+        |_| {},
+    )
+    .unwrap();
+    assert!(
+        with.max_slip < 2e-3,
+        "with the pivot load the slip is {:.4} m",
+        with.max_slip
+    );
+}
