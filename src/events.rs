@@ -14,8 +14,16 @@
 //!   edge's lift-off is not the one that carries the body to its next peak; this one is.
 //! - **hop**: both edges off the ground; start, duration and the largest lift of the lower
 //!   edge.
+//!
+//! A soft contact can let a landed edge bounce back above the threshold for a few
+//! milliseconds: a re-lift and re-landing of the same edge within [`DEBOUNCE`] of its landing
+//! is part of that landing (its settled angular velocity is taken after the last touch), not
+//! a new uplift.
 
 use crate::probe::{Edge, Events, Hop, Landing, Onset, Series, Support};
+
+/// Time after a landing within which a bounce of the same edge belongs to that landing, s.
+pub const DEBOUNCE: f64 = 0.02;
 
 /// Finds the events in `s` with the uplift threshold `threshold` (m).
 pub fn detect(s: &Series, threshold: f64) -> Events {
@@ -37,6 +45,15 @@ pub fn detect(s: &Series, threshold: f64) -> Events {
         Edge::Right => s.uplift_right[i] > threshold,
     };
     let mut hop_start: Option<(usize, f64)> = None;
+    // Per edge (left, right): index in ev.landings and time of its last landing.
+    let mut last_landing: [Option<(usize, f64)>; 2] = [None, None];
+    let slot = |e: Edge| match e {
+        Edge::Left => 0,
+        Edge::Right => 1,
+    };
+    let bouncing = |last: &[Option<(usize, f64)>; 2], e: Edge, t: f64| {
+        last[slot(e)].is_some_and(|(_, tl)| t - tl < DEBOUNCE)
+    };
     for i in 1..n {
         let (a, b) = (support(i - 1), support(i));
         if a == b {
@@ -49,7 +66,11 @@ pub fn detect(s: &Series, threshold: f64) -> Events {
         }
         // Uplift starts: an edge goes from down to up while the other stays down.
         for e in [Edge::Left, Edge::Right] {
-            if !lifted(i - 1, e) && lifted(i, e) && !lifted(i, e.other()) {
+            if !lifted(i - 1, e)
+                && lifted(i, e)
+                && !lifted(i, e.other())
+                && !bouncing(&last_landing, e, s.t[i])
+            {
                 let onset = Onset {
                     t: s.t[i],
                     edge: e,
@@ -64,7 +85,17 @@ pub fn detect(s: &Series, threshold: f64) -> Events {
         // Landing: an edge goes from up to down.
         for e in [Edge::Left, Edge::Right] {
             if lifted(i - 1, e) && !lifted(i, e) {
-                ev.landings.push(landing(s, i, e, threshold));
+                let l = landing(s, i, e, threshold);
+                match last_landing[slot(e)] {
+                    Some((k, tl)) if l.t - tl < DEBOUNCE => {
+                        // A bounce: the same landing, settled after this touch.
+                        ev.landings[k].omega_after = l.omega_after;
+                    }
+                    _ => {
+                        last_landing[slot(e)] = Some((ev.landings.len(), l.t));
+                        ev.landings.push(l);
+                    }
+                }
             }
         }
         if b == Support::Airborne && hop_start.is_none() {

@@ -150,7 +150,7 @@ fn rapier_tank_agrees_with_direct_integration() {
     );
 }
 
-/// Without the pivot load the analogue's base shear exceeds friction times the weight it
+/// Without the pivot load the analogue's base shear exceeds friction (mu = 1) times the weight it
 /// carries (only shell, bottom and rocking fluid weigh on it), so the Rapier tank slides
 /// instead of rocking, and the direct integration (whose pivot cannot slide or lift) reports
 /// the pivot in tension. This is why the pivot load is on by default.
@@ -158,7 +158,11 @@ fn rapier_tank_agrees_with_direct_integration() {
 fn without_pivot_load_the_tank_slides_and_the_pivot_goes_into_tension() {
     let m = analogue(false);
     let ground = GroundMotion::fe_protocol(1.0);
-    let s = SimSettings::default();
+    // A physical friction coefficient (the default 10 mirrors the FE model's no-slip constraint).
+    let s = SimSettings {
+        friction: 1.0,
+        ..SimSettings::default()
+    };
     let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
     let o = ode::simulate(
         &m,

@@ -92,9 +92,15 @@ pub struct EngineArgs {
     /// Rapier solver substeps.
     #[arg(long, value_name = "N")]
     pub substeps: Option<usize>,
+    /// Projected Gauss-Seidel iterations per substep.
+    #[arg(long, value_name = "N")]
+    pub pgs_iterations: Option<usize>,
     /// Natural frequency of the soft contact, Hz.
     #[arg(long, value_name = "HZ")]
     pub contact_hz: Option<f64>,
+    /// Anchor the body (no rocking, no sliding): the oscillator alone.
+    #[arg(long)]
+    pub anchored: bool,
     /// Damping ratio of the soft contact.
     #[arg(long, value_name = "ZETA")]
     pub contact_damping: Option<f64>,
@@ -281,6 +287,10 @@ pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> 
     if let Some(n) = e.substeps {
         o.sim.substeps = n;
     }
+    if let Some(n) = e.pgs_iterations {
+        o.sim.pgs_iterations = n;
+    }
+    o.sim.anchored = e.anchored;
     if let Some(hz) = e.contact_hz {
         o.sim.contact_hz = hz;
     }

@@ -123,6 +123,7 @@ impl Scene {
         let ip = &mut world.integration_parameters;
         ip.dt = settings.dt;
         ip.num_solver_iterations = settings.substeps;
+        ip.num_internal_pgs_iterations = settings.pgs_iterations;
         let soft = SpringCoefficients::new(settings.contact_hz, settings.contact_damping);
         ip.contact_softness = soft;
         ip.static_contact_softness = soft;
@@ -568,6 +569,12 @@ fn check_settings(s: &SimSettings) -> Result<(), SimError> {
         return Err(SimError::Setting(format!(
             "prediction distance must be >= 0, got {}",
             s.prediction_distance
+        )));
+    }
+    if s.pgs_iterations == 0 || s.pgs_iterations > 256 {
+        return Err(SimError::Setting(format!(
+            "PGS iterations must be 1..=256, got {}",
+            s.pgs_iterations
         )));
     }
     if s.substeps == 0 || s.substeps > 64 {

@@ -40,6 +40,9 @@ pub struct SimSettings {
     pub dt: f64,
     /// Solver substeps per step (`num_solver_iterations`).
     pub substeps: usize,
+    /// Projected Gauss-Seidel iterations per substep (`num_internal_pgs_iterations`); more
+    /// of them let an impact be shared correctly between jointed bodies.
+    pub pgs_iterations: usize,
     /// Natural frequency of the soft contact against the foundation, Hz. A resting load sinks
     /// by about `g / (2 pi f)^2`.
     pub contact_hz: f64,
@@ -49,7 +52,9 @@ pub struct SimSettings {
     pub prediction_distance: f64,
     /// Contact geometry of the base.
     pub geometry: ContactGeometry,
-    /// Coulomb friction coefficient (combined with the foundation's by Max).
+    /// Coulomb friction coefficient (combined with the foundation's by Max). The default 10
+    /// mirrors the paper's FE model, whose bottom plate was constrained not to slide; at a
+    /// physical 0.5-1 the tank analogue slides under Table 1's 10 m/s^2.
     pub friction: f64,
     /// Restitution coefficient set on the colliders (combined by Max).
     pub restitution: f64,
@@ -66,11 +71,12 @@ impl Default for SimSettings {
         SimSettings {
             dt: 1e-4,
             substeps: 1,
+            pgs_iterations: 1,
             contact_hz: 1000.0,
             contact_damping: 1.0,
             prediction_distance: 2e-3,
             geometry: ContactGeometry::Cuboid,
-            friction: 1.0,
+            friction: 10.0,
             restitution: 0.0,
             frame: Frame::Ground,
             uplift_threshold: 1e-4,
