@@ -166,8 +166,9 @@ fn landing(s: &Series, i: usize, e: Edge, threshold: f64) -> Landing {
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()));
     let limit = 2.0 * calm + 1e-6;
-    // The impact is over when the angular acceleration stays within `limit` for 2 ms.
-    let hold = ((0.002 / dt) as usize).max(3);
+    // The impact is over when the angular acceleration stays within `limit` for 10 ms (a
+    // soft contact can let the landed edge bounce for several milliseconds).
+    let hold = ((0.01 / dt) as usize).max(3);
     let mut ie = None;
     let mut run = 0usize;
     let end = n.min(ic + (0.2 / dt) as usize);

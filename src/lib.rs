@@ -24,3 +24,4 @@ pub mod report;
 pub mod run;
 pub mod signal;
 pub mod sim;
+pub mod validate;

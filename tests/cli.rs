@@ -256,8 +256,8 @@ fn simulate_csv_is_complete_with_units() {
     ] {
         assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
     }
-    // 1 s at dt = 1e-4 s: 10 000 steps plus the initial sample.
-    assert_eq!(lines.count(), 10_001);
+    // 1 s at the default dt = 5e-5 s: 20 000 steps plus the initial sample.
+    assert_eq!(lines.count(), 20_001);
     assert!(!dir.join("run.csv.partial").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -287,7 +287,7 @@ fn simulate_input_errors() {
         ),
         (vec!["simulate", "models/lng-51m.toml", "--dt=-1"], "--dt"),
         (
-            vec!["simulate", "models/lng-51m.toml", "--filter-hz", "9000"],
+            vec!["simulate", "models/lng-51m.toml", "--filter-hz", "20000"],
             "--filter-hz",
         ),
     ] {
@@ -321,4 +321,17 @@ fn simulate_is_deterministic() {
     let b = tankrock(&args);
     assert!(a.status.success());
     assert_eq!(a.stdout, b.stdout, "two identical runs differ");
+}
+
+#[test]
+fn validate_all_passes_and_prints_json() {
+    let out = tankrock(&["validate", "all", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let checks = v["checks"].as_array().unwrap();
+    let failed: Vec<_> = checks.iter().filter(|c| c["pass"] != true).collect();
+    assert!(failed.is_empty(), "failed checks: {failed:?}");
+    assert_eq!(out.status.code(), Some(0));
+    for key in ["name", "measured", "expected", "error", "tolerance", "pass"] {
+        assert!(checks[0].get(key).is_some(), "checks[0].{key} missing");
+    }
 }

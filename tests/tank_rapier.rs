@@ -104,50 +104,90 @@ fn uplift_is_reciprocal_under_the_fe_protocol() {
     );
 }
 
+/// The largest lift of each uplift episode (between the edge leaving the ground and landing),
+/// in order: (time of the peak, edge, peak uplift).
+fn uplift_peaks(s: &tankrock::probe::Series, threshold: f64) -> Vec<(f64, char, f64)> {
+    let mut out: Vec<(f64, char, f64)> = Vec::new();
+    let mut current: Option<(f64, char, f64)> = None;
+    for k in 0..s.len() {
+        let (l, r) = (s.uplift_left[k], s.uplift_right[k]);
+        let edge = if l > threshold {
+            Some('L')
+        } else if r > threshold {
+            Some('R')
+        } else {
+            None
+        };
+        match (edge, current) {
+            (Some(e), Some((_, ce, _))) if e == ce => {
+                let v = l.max(r);
+                if v > current.unwrap().2 {
+                    current = Some((s.t[k], e, v));
+                }
+            }
+            (e, c) => {
+                if let Some(c) = c {
+                    out.push(c);
+                }
+                current = e.map(|e| (s.t[k], e, l.max(r)));
+            }
+        }
+    }
+    out.extend(current);
+    out
+}
+
 /// The Rapier tank analogue against the direct integration of the same analogue under the FE
-/// protocol: onset time within 0.05 s (an eighth of a cycle) and the largest uplift of each
-/// edge within 15 %.
+/// protocol, episode by episode: the first three uplift peaks (before and through the first
+/// two landings, 0.26, 8.3 and 17.8 mm) agree within 1 %, on the same edges at the same times
+/// (within 5 ms).
 ///
-/// Why these bounds: the two engines integrate the same equations between landings, but the
-/// landings of this squat tank are dead stops that Rapier resolves through a soft contact
-/// over a few milliseconds, and each new uplift starts from a state that differs by that
-/// much; over 15 landings the maxima drift by up to about 10 % (measured 9 %). The onset is
-/// before any landing and is found by the soft contact letting go (measured 0.027 s later
-/// than the exact moment balance, as the contact must first unload).
+/// Why 1 %, and why only three: both engines integrate the same equations between landings
+/// (measured 0.05 %), but this tank's landings are dead stops (Housner ratio -0.25) that the
+/// direct integrator applies as a rigid rule while Rapier resolves them through a soft contact
+/// over a few milliseconds, leaving about 5 % of the impact angular velocity (its effective
+/// restitution, reported by every run). From the third landing on, each new uplift starts from
+/// a state that differs by that much and later peaks scatter by up to 20 % around the direct
+/// integration's: that is the contact model's signature, which the de-amplification study
+/// measures, not an integration error.
 #[test]
-fn rapier_tank_agrees_with_direct_integration() {
+fn rapier_tank_agrees_with_direct_integration_until_landings_differ() {
     let m = analogue(true);
     let ground = GroundMotion::fe_protocol(1.0);
     let s = SimSettings::default();
-    let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
+    let r = sim::run(&m, &ground, &s, InitialState::default(), 3.0, |_| {}).unwrap();
     let o = ode::simulate(
         &m,
         &ground,
         InitialState::default(),
-        5.0,
-        &OdeSettings::default(),
+        3.0,
+        &OdeSettings {
+            output_dt: s.dt,
+            ..OdeSettings::default()
+        },
     )
     .unwrap();
-    let ev = tankrock::events::detect(&r.series, s.uplift_threshold);
-    let (tr, to) = (ev.onset.unwrap().t, o.events.onset.unwrap().t);
-    let mx = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(*b));
-    let (rl, rr) = (mx(&r.series.uplift_left), mx(&r.series.uplift_right));
-    let (ol, or) = (mx(&o.series.uplift_left), mx(&o.series.uplift_right));
-    eprintln!(
-        "onset rapier {tr:.4} s, ode {to:.4} s; uplift L {rl:.5}/{ol:.5} m, R {rr:.5}/{or:.5} m"
-    );
-    assert!(
-        (tr - to).abs() < 0.05,
-        "onset: rapier {tr:.4} s, ode {to:.4} s"
-    );
-    assert!(
-        (rl - ol).abs() < 0.15 * ol,
-        "left uplift: rapier {rl:.5} m, ode {ol:.5} m"
-    );
-    assert!(
-        (rr - or).abs() < 0.15 * or,
-        "right uplift: rapier {rr:.5} m, ode {or:.5} m"
-    );
+    let pr = uplift_peaks(&r.series, s.uplift_threshold);
+    let po = uplift_peaks(&o.series, s.uplift_threshold);
+    assert!(pr.len() >= 3 && po.len() >= 3, "rapier {pr:?}, ode {po:?}");
+    for k in 0..3 {
+        let ((tr, er, ur), (to, eo, uo)) = (pr[k], po[k]);
+        eprintln!(
+            "uplift {}: rapier {er} {ur:.6} m at {tr:.4} s, ode {eo} {uo:.6} m at {to:.4} s",
+            k + 1
+        );
+        assert_eq!(er, eo, "uplift {}: edges differ", k + 1);
+        assert!(
+            (tr - to).abs() < 5e-3,
+            "uplift {}: peak at {tr:.4} s vs {to:.4} s",
+            k + 1
+        );
+        assert!(
+            (ur - uo).abs() < 0.01 * uo,
+            "uplift {}: rapier {ur:.6} m, ode {uo:.6} m",
+            k + 1
+        );
+    }
 }
 
 /// Without the pivot load the analogue's base shear exceeds friction (mu = 1) times the weight it

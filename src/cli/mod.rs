@@ -5,6 +5,7 @@ mod args;
 mod bench;
 mod magnification;
 mod simulate;
+mod validate;
 
 use std::io::Write;
 use std::process::ExitCode;
@@ -14,7 +15,6 @@ use clap::{Parser, Subcommand};
 /// Exit status when a command could not do its job (bad input, usage error).
 pub const EXIT_INPUT: u8 = 2;
 /// Exit status when a validation check ran and failed.
-#[allow(dead_code)]
 pub const EXIT_CHECK_FAILED: u8 = 1;
 
 /// Rigid-body cross-check of the closed-form estimate of unanchored tank rocking
@@ -37,6 +37,8 @@ enum Command {
     Simulate(simulate::Args),
     /// Steps per second and real-time factor of the Rapier scenes.
     Bench(bench::Args),
+    /// Validate Rapier's contact model against theory (exit 1 when a check fails).
+    Validate(validate::Args),
 }
 
 /// Parses the command line, runs the command, maps errors to exit codes.
@@ -57,6 +59,7 @@ pub fn run() -> ExitCode {
         Command::Magnification(a) => magnification::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Validate(a) => validate::run(a),
     };
     match result {
         Ok(code) => {

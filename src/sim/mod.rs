@@ -291,6 +291,30 @@ impl Scene {
         self.t = self.steps as f64 * self.settings.dt;
     }
 
+    /// Raises the body by `dy` (m) without changing its velocity (for drop tests).
+    pub fn lift_body(&mut self, dy: f64) {
+        let b = &mut self.world.bodies[self.body];
+        let t = b.translation() + Vector::new(0.0, dy, 0.0);
+        b.set_translation(t, true);
+    }
+
+    /// Mechanical energy of the body (kinetic plus potential energy of its weight above the
+    /// foundation top), J. Ground frame, full gravity.
+    pub fn body_energy(&self) -> f64 {
+        let b = &self.world.bodies[self.body];
+        let v = b.linvel();
+        let w = b.angvel();
+        let com = b.center_of_mass();
+        0.5 * self.mech.body_mass * v.length_squared()
+            + 0.5 * self.mech.body_inertia * w.z * w.z
+            + self.mech.body_mass * self.mech.g * com.y
+    }
+
+    /// Vertical velocity of the body's centre of mass, m/s.
+    pub fn body_velocity_y(&self) -> f64 {
+        self.world.bodies[self.body].linvel().y
+    }
+
     /// Current simulated time, s.
     pub fn time(&self) -> f64 {
         self.t

@@ -69,7 +69,7 @@ pub struct SimSettings {
 impl Default for SimSettings {
     fn default() -> Self {
         SimSettings {
-            dt: 1e-4,
+            dt: 5e-5,
             substeps: 1,
             pgs_iterations: 1,
             contact_hz: 1000.0,
