@@ -337,7 +337,7 @@ fn sweep(models: &std::path::Path) -> Result<()> {
             },
         ));
     }
-    for z in [10.0] {
+    for z in [1.0] {
         rows.push((
             format!("contact damping {z}"),
             SimSettings {

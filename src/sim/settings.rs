@@ -73,7 +73,7 @@ impl Default for SimSettings {
             substeps: 1,
             pgs_iterations: 1,
             contact_hz: 1000.0,
-            contact_damping: 1.0,
+            contact_damping: 10.0,
             prediction_distance: 2e-3,
             geometry: ContactGeometry::Cuboid,
             friction: 10.0,
