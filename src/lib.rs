@@ -12,16 +12,21 @@
 //! Section 4, with `S` from [`magnification`], paper Fig. 9). [`run`] strings them together.
 
 pub mod analytic;
+pub mod deamplify;
 pub mod error;
 pub mod events;
 pub mod excitation;
+pub mod figure;
 pub mod magnification;
 pub mod mechanism;
 pub mod model;
 pub mod ode;
 pub mod probe;
+pub mod recording;
 pub mod report;
 pub mod run;
 pub mod signal;
 pub mod sim;
+pub mod spectrum;
+pub mod sweep;
 pub mod validate;

@@ -200,6 +200,15 @@ impl Sdof {
 /// from rest: the Nigam-Jennings recursion (the closed-form solution over each interval of a
 /// linearly varying load). Returns the absolute acceleration `x'' + z''` at each sample.
 pub fn response_to_samples(accel: &[f64], dt: f64, period: f64, damping: f64) -> Vec<f64> {
+    nigam_jennings(accel, dt, period, damping)
+        .into_iter()
+        .map(|(_, a)| a)
+        .collect()
+}
+
+/// The Nigam-Jennings recursion: relative displacement `x` (m) and absolute acceleration
+/// `x'' + z''` (m/s^2) at each sample of a base acceleration linear between samples.
+pub fn nigam_jennings(accel: &[f64], dt: f64, period: f64, damping: f64) -> Vec<(f64, f64)> {
     let w = 2.0 * PI / period;
     let z = damping;
     let sq = (1.0 - z * z).sqrt();
@@ -221,14 +230,16 @@ pub fn response_to_samples(accel: &[f64], dt: f64, period: f64, damping: f64) ->
     let dp = (1.0 - e * (z / sq * s + c)) / (k * dt);
     let mut out = Vec::with_capacity(accel.len());
     let (mut u, mut v) = (0.0, 0.0);
-    out.push(0.0);
+    if !accel.is_empty() {
+        out.push((0.0, 0.0));
+    }
     for i in 1..accel.len() {
         let (p0, p1) = (-accel[i - 1], -accel[i]);
         let un = a * u + b * v + cc * p0 + d * p1;
         let vn = ap * u + bp * v + cp * p0 + dp * p1;
         u = un;
         v = vn;
-        out.push(-(k * u + 2.0 * z * w * v));
+        out.push((u, -(k * u + 2.0 * z * w * v)));
     }
     out
 }

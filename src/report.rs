@@ -79,6 +79,12 @@ pub struct Report {
     pub estimate: Vec<f64>,
     /// The mechanism's closed form at `S(t)` per sample, rad/s^2.
     pub estimate_model: Vec<f64>,
+    /// Eq. (18) per sample (paper parameters, tank models; else empty), m/s^2.
+    pub eq18: Vec<f64>,
+    /// Eq. (19a) per sample (tank models; else empty), N.
+    pub eq19a: Vec<f64>,
+    /// Eq. (19b) per sample (tank models; else empty), N.
+    pub eq19b: Vec<f64>,
     /// Peaks between landings.
     pub peaks: Vec<Peak>,
     /// Largest uplift of the left edge, m.
@@ -182,6 +188,15 @@ pub fn build(
     let model = |s: f64| rock(analytic::mechanism_estimate(mech, s, zmax));
     let estimate: Vec<f64> = s_ratio.iter().map(|&s| eq16(s).unwrap_or(0.0)).collect();
     let estimate_model: Vec<f64> = s_ratio.iter().map(|&s| model(s).unwrap_or(0.0)).collect();
+    let (mut eq18, mut eq19a, mut eq19b) = (Vec::new(), Vec::new(), Vec::new());
+    if let Some(p) = &params {
+        for &s in &s_ratio {
+            let e = analytic::estimate(p, s, zmax);
+            eq18.push(e.bulging_accel);
+            eq19a.push(e.base_shear);
+            eq19b.push(e.reaction);
+        }
+    }
 
     // Intervals: onset -> landing 1 -> landing 2 -> ... -> end.
     let mut peaks = Vec::new();
@@ -232,6 +247,9 @@ pub fn build(
         s_ratio,
         estimate,
         estimate_model,
+        eq18,
+        eq19a,
+        eq19b,
         peaks,
         zmax,
         filter,

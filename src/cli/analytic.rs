@@ -39,13 +39,20 @@ pub struct Args {
     #[arg(long, value_name = "LIST")]
     pub uplift_width: Option<String>,
     /// Magnification factors S: a range start:end[:step] (inclusive, step 1 by default) or a
-    /// list a,b,c.
-    #[arg(long, value_name = "SPEC", default_value = "5:15")]
-    pub s_ratio: String,
+    /// list a,b,c. Default 5:15 (Tables 2a/2b).
+    #[arg(long, value_name = "SPEC")]
+    pub s_ratio: Option<String>,
     /// Maximum ground acceleration (z_H'')max, m/s^2 (Table 1 uses 10.0; the paper's FE run
-    /// used 1.0).
-    #[arg(long, value_name = "M/S^2", default_value_t = 10.0)]
-    pub zmax: f64,
+    /// used 1.0). Default 10.0.
+    #[arg(long, value_name = "M/S^2")]
+    pub zmax: Option<f64>,
+    /// Take S = sa_abs(T_b, h_b) / PGA and (z_H'')max = PGA from a record (PEER .AT2 in g, or
+    /// CSV time s, acceleration m/s^2).
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
+    /// Scale factor on the record.
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
+    pub scale: f64,
     /// Dead weight of shell, roof and bottom plate: included (Table 2a), excluded (Table 2b),
     /// or both side by side with the discrepancy in %.
     #[arg(long, value_enum, default_value_t = DeadWeight::Both)]
@@ -76,17 +83,36 @@ struct Column {
 /// Runs the command; returns the exit code.
 pub fn run(args: Args) -> Result<u8> {
     let tank = load_tank(&args.model)?;
-    if !(args.zmax.is_finite() && args.zmax > 0.0) {
-        bail!(
-            "--zmax must be a positive ground acceleration in m/s^2, got {}",
-            args.zmax
-        );
+    let (s_values, zmax) = match &args.record {
+        Some(path) => {
+            if args.s_ratio.is_some() || args.zmax.is_some() {
+                bail!("--record sets S and zmax itself: drop --s-ratio and --zmax");
+            }
+            let rec =
+                super::spectrum::read_record(path, super::simulate::CsvUnit::Mps2, args.scale)?;
+            let s = tankrock::spectrum::s_ratio(&rec, tank.bulging.period, tank.bulging.damping)?;
+            eprintln!(
+                "{}: PGA {:.4} m/s^2, S = sa_abs(T_b = {} s, h_b = {}) / PGA = {:.4}",
+                path.display(),
+                rec.pga(),
+                tank.bulging.period,
+                tank.bulging.damping,
+                s
+            );
+            (vec![s], rec.pga())
+        }
+        None => (
+            parse_range_or_list("--s-ratio", args.s_ratio.as_deref().unwrap_or("5:15"))?,
+            args.zmax.unwrap_or(10.0),
+        ),
+    };
+    if !(zmax.is_finite() && zmax > 0.0) {
+        bail!("--zmax must be a positive ground acceleration in m/s^2, got {zmax}");
     }
     let widths = match &args.uplift_width {
         Some(text) => parse_list("--uplift-width", text)?,
         None => tank.width_ratios(),
     };
-    let s_values = parse_range_or_list("--s-ratio", &args.s_ratio)?;
     if let Some(s) = s_values.iter().find(|s| **s <= 0.0) {
         bail!("--s-ratio: magnification factors must be positive, got {s}");
     }
@@ -117,7 +143,7 @@ pub fn run(args: Args) -> Result<u8> {
         .map(|&s| {
             columns
                 .iter()
-                .map(|c| estimate(&c.params, s, args.zmax))
+                .map(|c| estimate(&c.params, s, zmax))
                 .collect()
         })
         .collect();
@@ -125,7 +151,7 @@ pub fn run(args: Args) -> Result<u8> {
     if args.json {
         print_json(&columns, &table);
     } else {
-        print!("{}", render(&args, &tank, &columns, &table));
+        print!("{}", render(&args, zmax, &tank, &columns, &table));
     }
     Ok(0)
 }
@@ -165,7 +191,13 @@ fn print_json(columns: &[Column], table: &[Vec<Estimate>]) {
     println!("{}", json!({ "rows": rows }));
 }
 
-fn render(args: &Args, tank: &TankModel, columns: &[Column], table: &[Vec<Estimate>]) -> String {
+fn render(
+    args: &Args,
+    zmax: f64,
+    tank: &TankModel,
+    columns: &[Column],
+    table: &[Vec<Estimate>],
+) -> String {
     let mut out = String::new();
     let w = &mut out;
     let _ = writeln!(w, "{} ({})", tank.name, args.model.display());
@@ -244,11 +276,7 @@ fn render(args: &Args, tank: &TankModel, columns: &[Column], table: &[Vec<Estima
             p.H_rb
         );
     }
-    let _ = writeln!(
-        w,
-        "Maximum ground acceleration (z_H'')max = {} m/s^2",
-        args.zmax
-    );
+    let _ = writeln!(w, "Maximum ground acceleration (z_H'')max = {zmax} m/s^2");
 
     let both = args.dead_weight == DeadWeight::Both;
     section(

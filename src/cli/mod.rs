@@ -3,8 +3,11 @@
 mod analytic;
 mod args;
 mod bench;
+mod deamplify;
 mod magnification;
 mod simulate;
+mod spectrum;
+mod sweep;
 mod validate;
 
 use std::io::Write;
@@ -39,6 +42,14 @@ enum Command {
     Bench(bench::Args),
     /// Validate Rapier's contact model against theory (exit 1 when a check fails).
     Validate(validate::Args),
+    /// De-amplification of rocking by landings: simulation against the paper's e^n guess.
+    Deamplify(deamplify::Args),
+    /// Response spectra of a recorded accelerogram.
+    Spectrum(spectrum::Args),
+    /// A parameter sweep in parallel, one CSV row per case.
+    Sweep(sweep::Args),
+    /// Join the shard files of a sweep.
+    SweepMerge(sweep::MergeArgs),
 }
 
 /// Parses the command line, runs the command, maps errors to exit codes.
@@ -60,6 +71,10 @@ pub fn run() -> ExitCode {
         Command::Simulate(a) => simulate::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Validate(a) => validate::run(a),
+        Command::Deamplify(a) => deamplify::run(a),
+        Command::Spectrum(a) => spectrum::run(a),
+        Command::Sweep(a) => sweep::run(a),
+        Command::SweepMerge(a) => sweep::merge(a),
     };
     match result {
         Ok(code) => {

@@ -190,6 +190,46 @@ pub struct Args {
     /// Print one JSON object on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Initial rotation, rad (positive: tilted onto the left edge; negative: onto the right
+    /// edge), released at rest: Housner's free-rocking problem with --amplitude 0.
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub theta0: Option<f64>,
+    /// Write a Rerun recording (.rrd) of the run.
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+    /// Rotation exaggeration of the recording's 3D view (default: so that the largest tilt
+    /// shows as about 0.1 rad).
+    #[arg(long, value_name = "K")]
+    pub exaggeration: Option<f64>,
+    /// Sample rate of the series in the recording, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 500.0)]
+    pub rrd_hz: f64,
+    /// Also run the direct integration and put it in the recording beside the Rapier run
+    /// (under compare/ode/...).
+    #[arg(long)]
+    pub compare_ode: bool,
+    /// Draw edge uplift and the filtered angular acceleration with the estimates to this PNG.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+}
+
+/// The exaggeration that shows the largest tilt as about 0.1 rad (1, 2 or 5 times a power of
+/// ten).
+pub fn auto_exaggeration(max_theta: f64) -> f64 {
+    if !(max_theta > 0.0) {
+        return 1.0;
+    }
+    let raw = (0.1 / max_theta).max(1.0);
+    let p = 10f64.powf(raw.log10().floor());
+    let m = raw / p;
+    let nice = if m < 2.0 {
+        1.0
+    } else if m < 5.0 {
+        2.0
+    } else {
+        5.0
+    };
+    nice * p
 }
 
 /// The period the harmonic motion defaults to.
@@ -377,11 +417,65 @@ pub fn run_with_progress(
 pub fn run(args: Args) -> Result<u8> {
     let model = model::load(&args.model)?;
     let ground = ground_motion(&args.motion, &model)?;
-    let opts = run_options(&args.engine, &ground)?;
+    let mut opts = run_options(&args.engine, &ground)?;
+    if let Some(th) = args.theta0 {
+        if !(th.is_finite() && th.abs() < 1.5) {
+            anyhow::bail!("--theta0 must be a rotation in (-1.5, 1.5) rad, got {th}");
+        }
+        opts.init.theta = th;
+    }
     let out = run_with_progress(&model, &ground, &opts)
         .with_context(|| format!("simulating {}", args.model.display()))?;
     if let Some(path) = &args.csv {
         write_csv(path, &out).with_context(|| format!("writing {}", path.display()))?;
+    }
+    if let Some(png) = &args.png {
+        tankrock::figure::run_figure(
+            png,
+            &format!("{}; {}", model.name(), ground.describe()),
+            &out,
+        )?;
+    }
+    if let Some(rrd) = &args.rrd {
+        if !(args.rrd_hz.is_finite() && args.rrd_hz > 0.0) {
+            anyhow::bail!("--rrd-hz must be positive, got {}", args.rrd_hz);
+        }
+        let ode_out = if args.compare_ode {
+            let mut o = opts;
+            o.engine = Engine::Ode;
+            Some(
+                run::run(&model, &ground, &o, |_| {})
+                    .context("the direct integration for --compare-ode")?,
+            )
+        } else {
+            None
+        };
+        let max_theta = out.series.theta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let k = args
+            .exaggeration
+            .unwrap_or_else(|| auto_exaggeration(max_theta));
+        if !(k.is_finite() && k > 0.0) {
+            anyhow::bail!("--exaggeration must be positive, got {k}");
+        }
+        let mut compare = Vec::new();
+        if let Some(o) = &ode_out {
+            compare.push(("ode".to_string(), o));
+        }
+        tankrock::recording::write(
+            rrd,
+            &tankrock::recording::RecordingInput {
+                name: format!("{} - {}", out.mechanism.name, ground.describe()),
+                model_text: std::fs::read_to_string(&args.model).unwrap_or_default(),
+                command: std::env::args().collect::<Vec<_>>().join(" "),
+                settings: serde_json::to_string_pretty(&settings_json(&opts, &ground))
+                    .unwrap_or_default(),
+                outcome: &out,
+                restitution: opts.sim.restitution,
+                compare,
+                exaggeration: k,
+                rate_hz: args.rrd_hz,
+            },
+        )?;
     }
     if args.json {
         println!("{}", json_summary(&model, &ground, &opts, &out));

@@ -1,0 +1,183 @@
+//! `tankrock deamplify`: the paper's e^n guess against the simulation.
+
+use std::io::Write as _;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use serde_json::json;
+
+use tankrock::deamplify::{self, Run};
+use tankrock::excitation::GroundMotion;
+use tankrock::model::{self, Model};
+use tankrock::{figure, recording, spectrum};
+
+use super::args::parse_list;
+use super::simulate::{ground_motion, run_options, EngineArgs, MotionArgs};
+
+/// Arguments of `tankrock deamplify`.
+#[derive(Debug, clap::Args)]
+#[command(
+    long_about = "For each set restitution coefficient, runs the Rapier tank and reports \
+the effective landing restitution it produced and, for each landing n, the peak filtered angular \
+acceleration after it, the closed-form estimate at that time (Eq. 16 with S from the \
+magnification growth, or from the record's spectrum), their ratio, and the paper's hypothesis \
+e^n with the set and with the effective e. The verdict lists the landings at which the simulated \
+ratio is within 25 % of e^n, and the decay per landing fitted to the simulated ratios."
+)]
+pub struct Args {
+    /// Model file (tank), e.g. models/lng-51m.toml.
+    pub model: PathBuf,
+    /// Restitution coefficients set on the colliders, comma-separated.
+    #[arg(long, value_name = "LIST", default_value = "0,0.3,0.5,0.7,0.9,1.0")]
+    pub restitution: String,
+    /// Landings reported per run.
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub landings: usize,
+    #[command(flatten)]
+    pub motion: MotionArgs,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+    /// One JSON object: {"runs": [{"restitution", "effective_restitution", "landings": [{"n",
+    /// "t", "theta_ddot_filtered", "estimate", "ratio", "hypothesis_set",
+    /// "hypothesis_effective"}]}]}.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a Rerun recording of every run (the series of each under compare/e=<e>/...).
+    #[arg(long, value_name = "FILE")]
+    pub rrd: Option<PathBuf>,
+    /// Draw simulated/estimate ratios against e^n to this PNG file.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<PathBuf>,
+    /// Write the per-landing table to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> Result<u8> {
+    let model = model::load(&args.model)?;
+    let ground = ground_motion(&args.motion, &model)?;
+    let opts = run_options(&args.engine, &ground)?;
+    let es = parse_list("--restitution", &args.restitution)?;
+    if let Some(e) = es.iter().find(|e| !(0.0..=1.0).contains(*e)) {
+        anyhow::bail!("--restitution: every value must be in [0, 1], got {e}");
+    }
+    if args.landings == 0 || args.landings > 1000 {
+        anyhow::bail!("--landings must be 1..=1000, got {}", args.landings);
+    }
+    let s_record = match (&ground, &model) {
+        (GroundMotion::Record(r), Model::Tank(t)) => {
+            Some(spectrum::s_ratio(r, t.bulging.period, t.bulging.damping)?)
+        }
+        _ => None,
+    };
+    let results = deamplify::deamplify(&model, &ground, &opts, &es, args.landings, s_record)
+        .with_context(|| format!("simulating {}", args.model.display()))?;
+    let runs: Vec<Run> = results.iter().map(|(r, _)| r.clone()).collect();
+
+    if let Some(csv) = &args.csv {
+        let tmp = super::simulate::tmp_path(csv);
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        writeln!(f, "restitution,effective_restitution,n,t_s,theta_ddot_filtered_radps2,estimate_radps2,ratio,hypothesis_set,hypothesis_effective")?;
+        for r in &runs {
+            for l in &r.landings {
+                let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+                writeln!(
+                    f,
+                    "{},{},{},{},{},{},{},{},{}",
+                    r.restitution,
+                    r.effective_restitution,
+                    l.n,
+                    l.t,
+                    l.theta_ddot_filtered,
+                    o(l.estimate),
+                    o(l.ratio),
+                    l.hypothesis_set,
+                    l.hypothesis_effective
+                )?;
+            }
+        }
+        f.flush()?;
+        drop(f);
+        std::fs::rename(&tmp, csv)?;
+    }
+    if let Some(png) = &args.png {
+        figure::deamplify_figure(
+            png,
+            "De-amplification: simulated / Eq. 16 after landing n (solid) against e^n (dashed)",
+            &runs,
+        )?;
+    }
+    if let Some(rrd) = &args.rrd {
+        let (first_run, first) = &results[0];
+        let compare: Vec<(String, &tankrock::run::Outcome)> = results
+            .iter()
+            .skip(1)
+            .map(|(r, o)| (format!("e={}", r.restitution), o))
+            .collect();
+        recording::write(
+            rrd,
+            &recording::RecordingInput {
+                name: format!("deamplify {}", model.name()),
+                model_text: std::fs::read_to_string(&args.model).unwrap_or_default(),
+                command: std::env::args().collect::<Vec<_>>().join(" "),
+                settings: serde_json::to_string_pretty(&super::simulate::settings_json(
+                    &opts, &ground,
+                ))
+                .unwrap_or_default(),
+                outcome: first,
+                restitution: first_run.restitution,
+                compare,
+                exaggeration: 100.0,
+                rate_hz: 500.0,
+            },
+        )?;
+    }
+    if args.json {
+        println!(
+            "{}",
+            json!({"runs": runs, "ground": ground.describe(), "s_record": s_record})
+        );
+        return Ok(0);
+    }
+    println!(
+        "De-amplification: {} under {}",
+        model.name(),
+        ground.describe()
+    );
+    if let Some(s) = s_record {
+        println!("S from the record's spectrum at (T_b, h_b): {s:.3}");
+    }
+    for r in &runs {
+        println!(
+            "\nset e = {}: effective restitution {:.4} (signed {:.4}), {} landings, {} hops, max uplift {:.2} mm",
+            r.restitution, r.effective_restitution, r.effective_signed, r.landings_seen, r.hops, r.max_uplift * 1e3
+        );
+        if let Some((p, e)) = r.before_first {
+            println!(
+                "  before the first landing: {:.4} rad/s^2 (estimate {})",
+                p,
+                e.map_or("-".into(), |x| format!("{x:.4}"))
+            );
+        }
+        println!(
+            "{:>4} {:>9} {:>12} {:>12} {:>8} {:>9} {:>9}",
+            "n", "t s", "sim rad/s2", "Eq.16", "ratio", "e^n set", "e^n eff"
+        );
+        for l in &r.landings {
+            let o = |x: Option<f64>, d: usize| x.map_or("-".into(), |v| format!("{v:.d$}"));
+            println!(
+                "{:>4} {:>9.4} {:>12.4} {:>12} {:>8} {:>9.4} {:>9.4}",
+                l.n,
+                l.t,
+                l.theta_ddot_filtered,
+                o(l.estimate, 4),
+                o(l.ratio, 3),
+                l.hypothesis_set,
+                l.hypothesis_effective
+            );
+        }
+        println!("  {}", deamplify::verdict(r));
+    }
+    Ok(0)
+}

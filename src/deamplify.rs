@@ -1,0 +1,211 @@
+//! De-amplification of rocking by landing impacts: the question the paper leaves as future
+//! work. With a restitution coefficient `e` it guesses that the angular acceleration falls to
+//! `e^n` times the closed form after `n` landings (0.7 or 0.49 for one or two landings at
+//! `e = 0.7`). This module runs the Rapier tank for a set of collider restitutions and
+//! compares, landing by landing, the simulated peak filtered angular acceleration with the
+//! closed-form estimate and with that hypothesis, using both the set `e` and the effective
+//! restitution Rapier actually produced (see `tests/README.md`: the two differ).
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::excitation::GroundMotion;
+use crate::model::Model;
+use crate::run::{self, Outcome, RunError, RunOptions};
+
+/// One landing of a de-amplification run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LandingRow {
+    /// Landing number (1 = after the first landing).
+    pub n: usize,
+    /// Time of the peak after landing `n`, s.
+    pub t: f64,
+    /// Peak |filtered angular acceleration| between landing `n` and the next, rad/s^2.
+    pub theta_ddot_filtered: f64,
+    /// The closed-form estimate at that time (Eq. 16, paper parameters), rad/s^2.
+    pub estimate: Option<f64>,
+    /// `theta_ddot_filtered / estimate`.
+    pub ratio: Option<f64>,
+    /// The paper's hypothesis for `ratio`: `e^n` with the set restitution.
+    pub hypothesis_set: f64,
+    /// The same with the effective restitution measured in the run.
+    pub hypothesis_effective: f64,
+}
+
+/// One restitution coefficient.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Run {
+    /// The restitution set on the colliders.
+    pub restitution: f64,
+    /// Effective landing restitution: mean `|omega_after / omega_before|` over the landings
+    /// (magnitude; the sign of the transfer is in `effective_sign`).
+    pub effective_restitution: f64,
+    /// Mean `-omega_after / omega_before` (positive: rebound about the old edge; negative:
+    /// rotation goes on about the landed edge).
+    pub effective_signed: f64,
+    /// Landings seen in the run.
+    pub landings_seen: usize,
+    /// Per landing.
+    pub landings: Vec<LandingRow>,
+    /// Peak before the first landing (from onset), rad/s^2, and its estimate.
+    pub before_first: Option<(f64, Option<f64>)>,
+    /// Least-squares decay factor per landing of `ratio` (`ratio_n ~ c q^n`), if defined.
+    pub fitted_decay: Option<f64>,
+    /// Hops in the run.
+    pub hops: usize,
+    /// Largest uplift of either edge, m.
+    pub max_uplift: f64,
+}
+
+/// Runs the model once per restitution in `restitutions` (in parallel), reporting `landings`
+/// landings each. `s_record`, when given, is the constant `S` from a record's spectrum.
+pub fn deamplify(
+    model: &Model,
+    ground: &GroundMotion,
+    base: &RunOptions,
+    restitutions: &[f64],
+    landings: usize,
+    s_record: Option<f64>,
+) -> Result<Vec<(Run, Outcome)>, RunError> {
+    restitutions
+        .par_iter()
+        .map(|&e| {
+            let mut opts = *base;
+            opts.sim.restitution = e;
+            opts.landing = crate::ode::LandingRule::Restitution(e);
+            let out = run::run(model, ground, &opts, |_| {})?;
+            Ok((
+                summarise(model, &out, e, landings, s_record, opts.tank.uplift_width),
+                out,
+            ))
+        })
+        .collect()
+}
+
+fn summarise(
+    model: &Model,
+    out: &Outcome,
+    e: f64,
+    landings: usize,
+    s_record: Option<f64>,
+    width: f64,
+) -> Run {
+    let ls = &out.events.landings;
+    let useful: Vec<_> = ls.iter().filter(|l| l.omega_before.abs() > 1e-6).collect();
+    let n = useful.len().max(1) as f64;
+    let e_mag = useful
+        .iter()
+        .map(|l| (l.omega_after / l.omega_before).abs())
+        .sum::<f64>()
+        / n;
+    let e_sgn = useful.iter().map(|l| l.restitution()).sum::<f64>() / n;
+    let zmax = out.report.zmax;
+    let estimate_at = |s: f64| -> Option<f64> {
+        let s = s_record.unwrap_or(s);
+        match model {
+            Model::Tank(t) => crate::analytic::Parameters::from_tank(t, width, true)
+                .and_then(|p| crate::analytic::estimate(&p, s, zmax).theta_ddot()),
+            _ => match crate::analytic::mechanism_estimate(&out.mechanism, s, zmax) {
+                crate::analytic::Rocking::Rocks(x) => Some(x),
+                _ => None,
+            },
+        }
+    };
+    let mut rows = Vec::new();
+    let mut before_first = None;
+    for p in &out.report.peaks {
+        let est = estimate_at(p.s_ratio);
+        if p.landing == 0 {
+            before_first = Some((p.theta_ddot_filtered, est));
+            continue;
+        }
+        if p.landing > landings {
+            break;
+        }
+        let ratio = est.filter(|x| *x > 0.0).map(|x| p.theta_ddot_filtered / x);
+        rows.push(LandingRow {
+            n: p.landing,
+            t: p.t,
+            theta_ddot_filtered: p.theta_ddot_filtered,
+            estimate: est,
+            ratio,
+            hypothesis_set: e.powi(p.landing as i32),
+            hypothesis_effective: e_mag.powi(p.landing as i32),
+        });
+    }
+    // ln(ratio_n) = ln c + n ln q, least squares.
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| r.ratio.filter(|x| *x > 0.0).map(|x| (r.n as f64, x.ln())))
+        .collect();
+    let fitted_decay = if pts.len() >= 2 {
+        let m = pts.len() as f64;
+        let sx: f64 = pts.iter().map(|p| p.0).sum();
+        let sy: f64 = pts.iter().map(|p| p.1).sum();
+        let sxx: f64 = pts.iter().map(|p| p.0 * p.0).sum();
+        let sxy: f64 = pts.iter().map(|p| p.0 * p.1).sum();
+        let den = m * sxx - sx * sx;
+        (den != 0.0).then(|| ((m * sxy - sx * sy) / den).exp())
+    } else {
+        None
+    };
+    Run {
+        restitution: e,
+        effective_restitution: if useful.is_empty() { f64::NAN } else { e_mag },
+        effective_signed: if useful.is_empty() { f64::NAN } else { e_sgn },
+        landings_seen: ls.len(),
+        landings: rows,
+        before_first,
+        fitted_decay,
+        hops: out.events.hops.len(),
+        max_uplift: out.report.max_uplift_left.max(out.report.max_uplift_right),
+    }
+}
+
+/// The landings (numbers) at which `ratio` is within 25 % of `factor^n` (the paper's
+/// hypothesis with `factor` = the set or the effective restitution).
+pub fn holds_at(r: &Run, factor: f64) -> Vec<usize> {
+    r.landings
+        .iter()
+        .filter(|l| {
+            let h = factor.powi(l.n as i32);
+            l.ratio.is_some_and(|x| (x - h).abs() <= 0.25 * h)
+        })
+        .map(|l| l.n)
+        .collect()
+}
+
+/// A one-line verdict on the paper's `e^n` hypothesis for one run: at which landings the
+/// simulated ratio is within 25 % of `e^n`, with the set and with the effective `e`, and the
+/// decay per landing fitted to the simulated ratios.
+pub fn verdict(r: &Run) -> String {
+    let with_ratio = r.landings.iter().filter(|l| l.ratio.is_some()).count();
+    if with_ratio == 0 {
+        return format!(
+            "e = {}: no landing with an estimate to test the hypothesis",
+            r.restitution
+        );
+    }
+    let list = |v: Vec<usize>| {
+        if v.is_empty() {
+            "at none".to_string()
+        } else {
+            format!(
+                "at n = {}",
+                v.iter()
+                    .map(|n| n.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }
+    };
+    format!(
+        "e = {}: the hypothesis e^n holds (within 25 %) {} of {} landings with the set e, {} with the effective e = {:.3}; fitted decay of the simulated ratio {} per landing",
+        r.restitution,
+        list(holds_at(r, r.restitution)),
+        with_ratio,
+        list(holds_at(r, r.effective_restitution)),
+        r.effective_restitution,
+        r.fitted_decay.map_or("-".to_string(), |q| format!("{q:.3}")),
+    )
+}

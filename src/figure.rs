@@ -1,0 +1,273 @@
+//! PNG figures for reports (plotters, bitmap backend, the bundled DejaVu Sans font so no
+//! system font library is needed). Files are written under a temporary name and renamed when
+//! complete.
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::prelude::*;
+
+use crate::deamplify::Run as DeampRun;
+use crate::run::Outcome;
+use crate::spectrum::Ordinate;
+
+static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+/// An error while drawing a figure.
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: cannot write the figure: {message}")]
+pub struct FigureError {
+    /// The requested file.
+    pub path: PathBuf,
+    /// What failed.
+    pub message: String,
+}
+
+fn font() {
+    REGISTER.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+    });
+}
+
+fn tmp_png(path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    path.with_file_name(format!("{stem}.partial.png"))
+}
+
+fn finish(path: &Path, tmp: &Path, r: Result<(), String>) -> Result<(), FigureError> {
+    let r = r.and_then(|_| std::fs::rename(tmp, path).map_err(|e| e.to_string()));
+    if let Err(message) = r {
+        let _ = std::fs::remove_file(tmp);
+        return Err(FigureError {
+            path: path.to_path_buf(),
+            message,
+        });
+    }
+    Ok(())
+}
+
+fn range(vs: &[&[f64]]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vs {
+        for x in v.iter().filter(|x| x.is_finite()) {
+            lo = lo.min(*x);
+            hi = hi.max(*x);
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() || lo == hi {
+        return (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+fn thin(t: &[f64], v: &[f64], max_points: usize) -> Vec<(f64, f64)> {
+    let step = (t.len() / max_points).max(1);
+    t.iter()
+        .zip(v)
+        .step_by(step)
+        .map(|(a, b)| (*a, *b))
+        .collect()
+}
+
+/// Edge uplift (left/right) and the filtered angular acceleration with the estimate lines.
+pub fn run_figure(path: &Path, title: &str, out: &Outcome) -> Result<(), FigureError> {
+    font();
+    let tmp = tmp_png(path);
+    let s = &out.series;
+    let r = &out.report;
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(&tmp, (1400, 900)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let root = root.titled(title, ("sans-serif", 17))?;
+        let (top, bottom) = root.split_vertically(430);
+        let t0 = s.t.first().copied().unwrap_or(0.0);
+        let t1 = s.t.last().copied().unwrap_or(1.0);
+        let ul: Vec<f64> = s.uplift_left.iter().map(|x| x * 1e3).collect();
+        let ur: Vec<f64> = s.uplift_right.iter().map(|x| x * 1e3).collect();
+        let (lo, hi) = range(&[&ul, &ur]);
+        let mut c = ChartBuilder::on(&top)
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(t0..t1, lo..hi)?;
+        c.configure_mesh()
+            .x_desc("time (s)")
+            .y_desc("edge uplift (mm)")
+            .draw()?;
+        c.draw_series(LineSeries::new(thin(&s.t, &ul, 4000), BLUE.stroke_width(2)))?
+            .label("left edge")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        c.draw_series(LineSeries::new(
+            thin(&s.t, &ur, 4000),
+            RGBColor(255, 127, 14).stroke_width(2),
+        ))?
+        .label("right edge")
+        .legend(|(x, y)| {
+            PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                RGBColor(255, 127, 14).stroke_width(2),
+            )
+        });
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+
+        let (lo, hi) = range(&[&r.theta_ddot_filtered, &r.estimate, &r.estimate_model]);
+        let lo = lo.min(-hi.abs() * 0.1);
+        let mut c = ChartBuilder::on(&bottom)
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(t0..t1, lo..hi)?;
+        c.configure_mesh()
+            .x_desc("time (s)")
+            .y_desc(format!(
+                "angular acceleration, {} Hz low-pass (rad/s^2)",
+                r.filter.cutoff_hz
+            ))
+            .draw()?;
+        c.draw_series(LineSeries::new(
+            thin(&s.t, &r.theta_ddot_filtered, 4000),
+            BLUE.stroke_width(2),
+        ))?
+        .label("simulated, filtered")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE.stroke_width(2)));
+        c.draw_series(LineSeries::new(
+            thin(&s.t, &r.estimate, 2000),
+            RED.stroke_width(2),
+        ))?
+        .label("Eq. 16, paper parameters, S(t)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(2)));
+        c.draw_series(LineSeries::new(
+            thin(&s.t, &r.estimate_model, 2000),
+            RGBColor(148, 103, 189).stroke_width(2),
+        ))?
+        .label("closed form, analogue parameters")
+        .legend(|(x, y)| {
+            PathElement::new(
+                vec![(x, y), (x + 20, y)],
+                RGBColor(148, 103, 189).stroke_width(2),
+            )
+        });
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    finish(path, &tmp, draw().map_err(|e| e.to_string()))
+}
+
+/// Absolute-acceleration response spectra, one line per damping ratio.
+pub fn spectrum_figure(path: &Path, title: &str, rows: &[Ordinate]) -> Result<(), FigureError> {
+    font();
+    let tmp = tmp_png(path);
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(&tmp, (1200, 700)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (t0, t1) = rows.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| {
+            (a.min(r.period), b.max(r.period))
+        });
+        let hi = rows.iter().fold(0.0f64, |m, r| m.max(r.sa_abs)) * 1.05;
+        let mut c = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d((t0..t1).log_scale(), 0.0..hi.max(1e-9))?;
+        c.configure_mesh()
+            .x_desc("period (s)")
+            .y_desc("absolute acceleration (m/s^2)")
+            .draw()?;
+        let mut dampings: Vec<f64> = rows.iter().map(|r| r.damping).collect();
+        dampings.dedup();
+        for (k, h) in dampings.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let pts: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r.damping == *h)
+                .map(|r| (r.period, r.sa_abs))
+                .collect();
+            c.draw_series(LineSeries::new(pts, color.stroke_width(2)))?
+                .label(format!("h = {h}"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    finish(path, &tmp, draw().map_err(|e| e.to_string()))
+}
+
+/// Simulated / estimated angular acceleration after each landing, one line per restitution,
+/// with the paper's `e^n` (dashed: set `e`).
+pub fn deamplify_figure(path: &Path, title: &str, runs: &[DeampRun]) -> Result<(), FigureError> {
+    font();
+    let tmp = tmp_png(path);
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        let root = BitMapBackend::new(&tmp, (1200, 750)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let n_max = runs
+            .iter()
+            .flat_map(|r| r.landings.iter().map(|l| l.n))
+            .max()
+            .unwrap_or(1) as f64;
+        let hi = runs
+            .iter()
+            .flat_map(|r| r.landings.iter().filter_map(|l| l.ratio))
+            .fold(1.0f64, f64::max)
+            * 1.1;
+        let mut c = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 22))
+            .margin(15)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.5..n_max + 0.5, 0.0..hi)?;
+        c.configure_mesh()
+            .x_desc("landing n")
+            .y_desc("simulated / Eq. 16 estimate (solid), e^n (dashed)")
+            .draw()?;
+        for (k, r) in runs.iter().enumerate() {
+            let color = Palette99::pick(k).to_rgba();
+            let pts: Vec<(f64, f64)> = r
+                .landings
+                .iter()
+                .filter_map(|l| l.ratio.map(|x| (l.n as f64, x)))
+                .collect();
+            c.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?
+                .label(format!(
+                    "e = {} (effective {:.2})",
+                    r.restitution, r.effective_restitution
+                ))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                });
+            c.draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))?;
+            let hyp: Vec<(f64, f64)> = r
+                .landings
+                .iter()
+                .map(|l| (l.n as f64, l.hypothesis_set))
+                .collect();
+            c.draw_series(DashedLineSeries::new(hyp, 6, 4, color.stroke_width(1)))?;
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    finish(path, &tmp, draw().map_err(|e| e.to_string()))
+}

@@ -1,0 +1,301 @@
+//! Parameter sweeps: the Cartesian product of `--grid name=values` axes, run in parallel,
+//! one CSV row per case, deterministic whatever the number of threads, splittable into
+//! shards for a cluster job array.
+//!
+//! Cases are numbered in the order of the product (the last axis varies fastest). Shard
+//! `K/N` (1-based) takes the cases with `index % N == K - 1`; the shards of one sweep are
+//! disjoint and together hold every case. Each row starts with the case index, so
+//! [`merge`] can join shard files and check that nothing is missing or repeated.
+
+use std::fmt::Write as _;
+
+use rayon::prelude::*;
+
+use crate::error::ArgError;
+use crate::excitation::GroundMotion;
+use crate::model::Model;
+use crate::run::{self, RunOptions};
+
+/// A sweepable parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// Ground acceleration amplitude, m/s^2 (the FE protocol's or the sine's).
+    Amplitude,
+    /// Period of the sine, s.
+    Period,
+    /// Collider restitution.
+    Restitution,
+    /// Uplift width ratio (tank models).
+    UpliftWidth,
+    /// Friction coefficient.
+    Friction,
+    /// Record scale factor.
+    Scale,
+}
+
+impl Param {
+    /// Parses a grid name.
+    pub fn parse(name: &str) -> Result<Self, ArgError> {
+        Ok(match name {
+            "amplitude" => Param::Amplitude,
+            "period" => Param::Period,
+            "restitution" => Param::Restitution,
+            "uplift_width" => Param::UpliftWidth,
+            "friction" => Param::Friction,
+            "scale" => Param::Scale,
+            other => {
+                return Err(ArgError::new(
+                    "--grid",
+                    format!(
+                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale)"
+                    ),
+                ))
+            }
+        })
+    }
+    /// The CSV column name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Param::Amplitude => "amplitude_mps2",
+            Param::Period => "period_s",
+            Param::Restitution => "restitution",
+            Param::UpliftWidth => "uplift_width",
+            Param::Friction => "friction",
+            Param::Scale => "scale",
+        }
+    }
+}
+
+/// One axis of the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// The parameter.
+    pub param: Param,
+    /// Its values.
+    pub values: Vec<f64>,
+}
+
+/// How a case's ground motion is made from its parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MotionTemplate {
+    /// The FE protocol with the case's amplitude (default 1.0).
+    Fe,
+    /// A sine from `start` for `duration` with the case's amplitude and period.
+    Harmonic {
+        /// Amplitude when not swept, m/s^2.
+        amplitude: f64,
+        /// Period when not swept, s.
+        period: f64,
+        /// Start, s.
+        start: f64,
+        /// Duration, s.
+        duration: f64,
+    },
+    /// A record scaled by the case's scale (default 1).
+    Record(crate::excitation::Record),
+}
+
+/// The parameter values of case `index` of `axes` (last axis fastest).
+pub fn case_values(axes: &[Axis], mut index: usize) -> Vec<f64> {
+    let mut out = vec![0.0; axes.len()];
+    for (k, a) in axes.iter().enumerate().rev() {
+        out[k] = a.values[index % a.values.len()];
+        index /= a.values.len();
+    }
+    out
+}
+
+/// Number of cases of the grid.
+pub fn case_count(axes: &[Axis]) -> usize {
+    axes.iter().map(|a| a.values.len()).product()
+}
+
+/// The CSV header of a sweep over `axes`.
+pub fn header(axes: &[Axis]) -> String {
+    let mut h = String::from("case");
+    for a in axes {
+        h.push(',');
+        h.push_str(a.param.name());
+    }
+    h.push_str(",rocked,onset_s,onset_edge,landings,hops,max_uplift_left_m,max_uplift_right_m,max_theta_ddot_filtered_radps2,effective_s,first_peak_radps2,first_estimate_radps2,first_ratio,effective_restitution,max_slip_m,error");
+    h
+}
+
+/// Runs the cases of `axes` selected by `shard` (`(k, n)`, 1-based) on `jobs` threads and
+/// returns the CSV rows in case order. `progress` is called after each case.
+pub fn run_sweep(
+    model: &Model,
+    template: &MotionTemplate,
+    base: &RunOptions,
+    axes: &[Axis],
+    shard: (usize, usize),
+    jobs: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<String>, ArgError> {
+    let (k, n) = shard;
+    if n == 0 || k == 0 || k > n {
+        return Err(ArgError::new(
+            "--shard",
+            format!("must be K/N with 1 <= K <= N, got {k}/{n}"),
+        ));
+    }
+    let cases: Vec<usize> = (0..case_count(axes)).filter(|i| i % n == k - 1).collect();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| ArgError::new("--jobs", e.to_string()))?;
+    let rows: Vec<String> = pool.install(|| {
+        cases
+            .par_iter()
+            .map(|&i| {
+                let row = run_case(model, template, base, axes, i);
+                progress();
+                row
+            })
+            .collect()
+    });
+    Ok(rows)
+}
+
+fn run_case(
+    model: &Model,
+    template: &MotionTemplate,
+    base: &RunOptions,
+    axes: &[Axis],
+    index: usize,
+) -> String {
+    let values = case_values(axes, index);
+    let mut opts = *base;
+    let get = |p: Param| axes.iter().position(|a| a.param == p).map(|k| values[k]);
+    if let Some(e) = get(Param::Restitution) {
+        opts.sim.restitution = e;
+        opts.landing = crate::ode::LandingRule::Restitution(e);
+    }
+    if let Some(w) = get(Param::UpliftWidth) {
+        opts.tank.uplift_width = w;
+    }
+    if let Some(mu) = get(Param::Friction) {
+        opts.sim.friction = mu;
+    }
+    let ground = match template {
+        MotionTemplate::Fe => GroundMotion::fe_protocol(get(Param::Amplitude).unwrap_or(1.0)),
+        MotionTemplate::Harmonic {
+            amplitude,
+            period,
+            start,
+            duration,
+        } => GroundMotion::harmonic(
+            get(Param::Amplitude).unwrap_or(*amplitude),
+            get(Param::Period).unwrap_or(*period),
+            *start,
+            *duration,
+        ),
+        MotionTemplate::Record(r) => {
+            GroundMotion::Record(r.clone().scaled(get(Param::Scale).unwrap_or(1.0)))
+        }
+    };
+    opts.end = ground.end_time();
+    let mut row = index.to_string();
+    for v in &values {
+        let _ = write!(row, ",{v}");
+    }
+    match run::run(model, &ground, &opts, |_| {}) {
+        Ok(out) => {
+            let r = &out.report;
+            let ev = &out.events;
+            let first = r.peaks.iter().find(|p| p.landing == 1);
+            let useful: Vec<_> = ev
+                .landings
+                .iter()
+                .filter(|l| l.omega_before.abs() > 1e-6)
+                .collect();
+            let e_eff = if useful.is_empty() {
+                f64::NAN
+            } else {
+                useful
+                    .iter()
+                    .map(|l| (l.omega_after / l.omega_before).abs())
+                    .sum::<f64>()
+                    / useful.len() as f64
+            };
+            let f = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+            let _ = write!(
+                row,
+                ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                out.rocked(),
+                f(ev.onset.map(|o| o.t)),
+                ev.onset.map_or("", |o| o.edge.name()),
+                ev.landings.len(),
+                ev.hops.len(),
+                r.max_uplift_left,
+                r.max_uplift_right,
+                r.max_theta_ddot_filtered,
+                r.effective_s,
+                f(first.map(|p| p.theta_ddot_filtered)),
+                f(first.and_then(|p| p.estimate)),
+                f(first.and_then(|p| p
+                    .estimate
+                    .filter(|e| *e > 0.0)
+                    .map(|e| p.theta_ddot_filtered / e))),
+                if e_eff.is_nan() {
+                    String::new()
+                } else {
+                    e_eff.to_string()
+                },
+                f(out.max_slip),
+            );
+        }
+        Err(e) => {
+            let _ = write!(
+                row,
+                ",,,,,,,,,,,,,,,\"{}\"",
+                e.to_string().replace('"', "'")
+            );
+        }
+    }
+    row
+}
+
+/// Joins shard files (their text): same header, every case exactly once, rows in case order.
+pub fn merge(files: &[(String, String)]) -> Result<String, String> {
+    let mut header: Option<&str> = None;
+    let mut rows: Vec<(usize, &str)> = Vec::new();
+    for (name, text) in files {
+        let mut lines = text.lines();
+        let h = lines.next().ok_or_else(|| format!("{name}: empty file"))?;
+        match header {
+            None => header = Some(h),
+            Some(h0) if h0 != h => {
+                return Err(format!("{name}: header differs from the first file's"))
+            }
+            _ => {}
+        }
+        for (i, line) in lines.enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            let idx: usize = line
+                .split(',')
+                .next()
+                .and_then(|c| c.parse().ok())
+                .ok_or_else(|| format!("{name}:{}: no case index", i + 2))?;
+            rows.push((idx, line));
+        }
+    }
+    rows.sort_by_key(|r| r.0);
+    for w in rows.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(format!("case {} appears twice", w[0].0));
+        }
+    }
+    if let Some(gap) = rows.iter().enumerate().find(|(i, r)| r.0 != *i) {
+        return Err(format!("case {} is missing", gap.0));
+    }
+    let mut out = String::from(header.unwrap_or(""));
+    out.push('\n');
+    for (_, line) in rows {
+        out.push_str(line);
+        out.push('\n');
+    }
+    Ok(out)
+}
