@@ -143,8 +143,14 @@ fn blueprint(exaggeration: f64) -> Blueprint {
         TimeSeriesView::new("Edge uplift (m)")
             .with_origin("/uplift")
             .into(),
-        TimeSeriesView::new("Angular acceleration (rad/s^2)")
+        TimeSeriesView::new("Angular acceleration, filtered, and estimates (rad/s^2)")
             .with_origin("/angular_acceleration")
+            .with_contents([
+                "/angular_acceleration/filtered",
+                "/angular_acceleration/estimate",
+                "/angular_acceleration/estimate_model",
+                "/angular_acceleration/estimate_deamplified",
+            ])
             .into(),
     ]);
     let right = Vertical::new([
@@ -155,6 +161,13 @@ fn blueprint(exaggeration: f64) -> Blueprint {
     ]);
     let main = Horizontal::new([left.into(), right.into()]).with_name("Rocking");
     let forces = Vertical::new([
+        TimeSeriesView::new("Angular acceleration, raw with landing impulses (rad/s^2)")
+            .with_origin("/angular_acceleration")
+            .with_contents([
+                "/angular_acceleration/raw",
+                "/angular_acceleration/filtered",
+            ])
+            .into(),
         TimeSeriesView::new("Base shear (N)")
             .with_origin("/base")
             .with_contents(["/base/shear", "/base/eq19a"])
@@ -170,7 +183,7 @@ fn blueprint(exaggeration: f64) -> Blueprint {
             .with_origin("/ground")
             .into(),
     ])
-    .with_name("Forces and bulging");
+    .with_name("Impulses, forces and bulging");
     let info = Horizontal::new([
         TextDocumentView::new("Model")
             .with_origin("/info/model")

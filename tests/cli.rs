@@ -335,3 +335,175 @@ fn validate_all_passes_and_prints_json() {
         assert!(checks[0].get(key).is_some(), "checks[0].{key} missing");
     }
 }
+
+fn temp_dir(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("tankrock-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn deamplify_json_has_the_documented_keys() {
+    let out = tankrock(&[
+        "deamplify",
+        "models/lng-51m.toml",
+        "--protocol",
+        "fe",
+        "--restitution",
+        "0,0.7",
+        "--landings",
+        "3",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 2);
+    assert_eq!(runs[1]["restitution"], 0.7);
+    assert!(runs[0]["effective_restitution"].is_number());
+    let l = &runs[0]["landings"][0];
+    for key in [
+        "n",
+        "t",
+        "theta_ddot_filtered",
+        "estimate",
+        "ratio",
+        "hypothesis_set",
+        "hypothesis_effective",
+    ] {
+        assert!(l.get(key).is_some(), "landings[0].{key} missing");
+    }
+    // The hypothesis factor is e^n with the set e.
+    let l1 = &runs[1]["landings"][1];
+    let n = l1["n"].as_f64().unwrap();
+    assert!((l1["hypothesis_set"].as_f64().unwrap() - 0.7f64.powf(n)).abs() < 1e-12);
+}
+
+#[test]
+fn spectrum_json_and_png() {
+    let dir = temp_dir("spectrum");
+    let png = dir.join("s.png");
+    let out = tankrock(&[
+        "spectrum",
+        "models/records/elcentro-1940-180.AT2",
+        "--damping",
+        "0.01,0.05",
+        "--periods",
+        "0.1,0.4,1.0",
+        "--json",
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let pga = v["pga"].as_f64().unwrap();
+    assert!((pga / 9.80665 - 0.313).abs() < 0.002, "pga {pga}");
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    for key in ["period", "damping", "sa_abs", "psa", "sd"] {
+        assert!(rows[0][key].is_number(), "{key} missing");
+    }
+    // Short periods follow the ground: sa_abs -> pga as T -> 0, and more damping, less response.
+    assert!(rows[1]["sa_abs"].as_f64().unwrap() > rows[4]["sa_abs"].as_f64().unwrap());
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn sweep_and_merge_from_the_command_line() {
+    let dir = temp_dir("sweep");
+    let full = dir.join("full.csv");
+    let s1 = dir.join("s1.csv");
+    let s2 = dir.join("s2.csv");
+    let merged = dir.join("merged.csv");
+    let base = [
+        "sweep",
+        "models/twodof.toml",
+        "--harmonic",
+        "--duration",
+        "1",
+        "--grid",
+        "amplitude=1.0,2.0",
+        "--grid",
+        "restitution=0,0.5",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        let out = tankrock(&a);
+        assert!(
+            out.status.success(),
+            "{a:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    run(&["--jobs", "2", "--csv", full.to_str().unwrap()]);
+    run(&["--shard", "1/2", "--csv", s1.to_str().unwrap()]);
+    run(&["--shard", "2/2", "--csv", s2.to_str().unwrap()]);
+    let out = tankrock(&[
+        "sweep-merge",
+        s2.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--csv",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a = std::fs::read_to_string(&full).unwrap();
+    assert_eq!(a.lines().count(), 5, "header + 4 cases");
+    assert_eq!(a, std::fs::read_to_string(&merged).unwrap());
+    let out = tankrock(&["sweep-merge", s1.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("missing"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn simulate_writes_a_recording_and_a_figure() {
+    let dir = temp_dir("rrd");
+    let rrd = dir.join("run.rrd");
+    let png = dir.join("run.png");
+    let out = tankrock(&[
+        "simulate",
+        "models/twodof.toml",
+        "--amplitude",
+        "1.5",
+        "--duration",
+        "1.5",
+        "--compare-ode",
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = tankrock::recording::verify(&rrd).unwrap();
+    assert!(summary.has_footer);
+    assert!(
+        summary.rows.contains_key("/compare/ode/rotation"),
+        "{:?}",
+        summary.rows.keys()
+    );
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 2, "stray files: {names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

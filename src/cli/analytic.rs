@@ -418,6 +418,7 @@ fn trim_num(x: f64) -> String {
     if (x - x.round()).abs() < 1e-9 {
         format!("{}", x.round())
     } else {
-        format!("{x}")
+        let s = format!("{x:.3}");
+        s.trim_end_matches('0').to_string()
     }
 }
