@@ -299,6 +299,74 @@ pub fn estimate(p: &Parameters, s_ratio: f64, zmax: f64) -> Estimate {
     }
 }
 
+/// The closed form re-derived for the planar mechanism that is actually simulated, by the
+/// paper's own steps (Eq. 13-16: `sin(theta) ~ 0`, `cos(theta) ~ 1`, centrifugal and Coriolis
+/// terms dropped, the spring displacement from the bulging equation at the instant of
+/// maximum bulging, `x1'' + z'' = S zmax` in the body's frame).
+///
+/// Use for: telling a difference between simulation and estimate that comes from the model
+/// (the analogue's masses) from one that comes from the closed form itself.
+///
+/// - Horizontal oscillator (the tank analogue): the bulging equation reads
+///   `m_b S zmax - m_b H_b theta'' + k x1 = 0` (Eq. 13 with `m_rb := m_b`, `H_rb := H_b`);
+///   the rocking equation has no `m_rb x1 D` inertia (the horizontal spring force has the lever
+///   `H_b` whatever `x1`), so `C_A = 0`, `C_B = J_O + m_b H_b^2` and
+///   `C_C = M g b - (m_b H_b S + M_e H_e) zmax`, with the body's own `J_O`, `M` (shell, roof,
+///   bottom and rocking fluid) and excited parts `M_e` at `H_e`.
+/// - Riding oscillator (the 2DOF model): Eq. (16) with `m_rb := m_1`, `H_rb := H_1`, `D := 2b`,
+///   the rider's weight in the restoring moment and its rigid inertia `I_1 + m_1 (b^2 + H_1^2)`
+///   in `C_B`.
+/// - No oscillator (a block): `theta'' = (M_e H_e zmax - M g b) / J_O`.
+pub fn mechanism_coefficients(
+    m: &crate::mechanism::Mechanism,
+    s_ratio: f64,
+    zmax: f64,
+) -> Coefficients {
+    use crate::mechanism::OscillatorMode;
+    let b = m.half_width;
+    let j_o = m.inertia_about_edge();
+    let body_rm = m.body_mass * m.g * b;
+    let excited = m.excited_mass * m.excited_cg_height * zmax;
+    match &m.oscillator {
+        None => Coefficients {
+            C_A: 0.0,
+            C_B: j_o,
+            C_C: body_rm - excited,
+        },
+        Some(o) if o.mode == OscillatorMode::Horizontal => Coefficients {
+            C_A: 0.0,
+            C_B: j_o + o.mass * o.height.powi(2),
+            C_C: body_rm - (o.mass * o.height * s_ratio * zmax + excited),
+        },
+        Some(o) => {
+            let four_pi2 = 4.0 * PI * PI;
+            let d = 2.0 * b;
+            Coefficients {
+                C_A: d * o.height * o.mass * o.period.powi(2) / four_pi2,
+                C_B: j_o + o.inertia + o.mass * (b * b + o.height.powi(2))
+                    - d * o.mass * o.period.powi(2) / four_pi2 * s_ratio * zmax,
+                C_C: (m.body_mass + o.mass) * m.g * b
+                    - (o.mass * o.height * s_ratio * zmax + excited),
+            }
+        }
+    }
+}
+
+/// [`angular_acceleration`] of [`mechanism_coefficients`], accepting `C_A = 0` (then the root
+/// of the linear equation `C_B theta'' + C_C = 0`).
+pub fn mechanism_estimate(m: &crate::mechanism::Mechanism, s_ratio: f64, zmax: f64) -> Rocking {
+    let c = mechanism_coefficients(m, s_ratio, zmax);
+    if c.C_A == 0.0 {
+        if c.C_C >= 0.0 {
+            Rocking::NoRocking
+        } else {
+            Rocking::Rocks(-c.C_C / c.C_B)
+        }
+    } else {
+        angular_acceleration(&c)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -372,73 +440,5 @@ mod tests {
         let om = (p.m_b * p.H_b * 8.0 + p.m_sh * p.H_sh) * z12;
         let rm = p.m_sh * p.D * p.g / 2.0;
         assert!((om - rm).abs() < 1e-9 * rm, "OM {om} RM {rm}");
-    }
-}
-
-/// The closed form re-derived for the planar mechanism that is actually simulated, by the
-/// paper's own steps (Eq. 13-16: `sin(theta) ~ 0`, `cos(theta) ~ 1`, centrifugal and Coriolis
-/// terms dropped, the spring displacement from the bulging equation at the instant of
-/// maximum bulging, `x1'' + z'' = S zmax` in the body's frame).
-///
-/// Use for: telling a difference between simulation and estimate that comes from the model
-/// (the analogue's masses) from one that comes from the closed form itself.
-///
-/// - Horizontal oscillator (the tank analogue): the bulging equation reads
-///   `m_b S zmax - m_b H_b theta'' + k x1 = 0` (Eq. 13 with `m_rb := m_b`, `H_rb := H_b`);
-///   the rocking equation has no `m_rb x1 D` inertia (the horizontal spring force has the lever
-///   `H_b` whatever `x1`), so `C_A = 0`, `C_B = J_O + m_b H_b^2` and
-///   `C_C = M g b - (m_b H_b S + M_e H_e) zmax`, with the body's own `J_O`, `M` (shell, roof,
-///   bottom and rocking fluid) and excited parts `M_e` at `H_e`.
-/// - Riding oscillator (the 2DOF model): Eq. (16) with `m_rb := m_1`, `H_rb := H_1`, `D := 2b`,
-///   the rider's weight in the restoring moment and its rigid inertia `I_1 + m_1 (b^2 + H_1^2)`
-///   in `C_B`.
-/// - No oscillator (a block): `theta'' = (M_e H_e zmax - M g b) / J_O`.
-pub fn mechanism_coefficients(
-    m: &crate::mechanism::Mechanism,
-    s_ratio: f64,
-    zmax: f64,
-) -> Coefficients {
-    use crate::mechanism::OscillatorMode;
-    let b = m.half_width;
-    let j_o = m.inertia_about_edge();
-    let body_rm = m.body_mass * m.g * b;
-    let excited = m.excited_mass * m.excited_cg_height * zmax;
-    match &m.oscillator {
-        None => Coefficients {
-            C_A: 0.0,
-            C_B: j_o,
-            C_C: body_rm - excited,
-        },
-        Some(o) if o.mode == OscillatorMode::Horizontal => Coefficients {
-            C_A: 0.0,
-            C_B: j_o + o.mass * o.height.powi(2),
-            C_C: body_rm - (o.mass * o.height * s_ratio * zmax + excited),
-        },
-        Some(o) => {
-            let four_pi2 = 4.0 * PI * PI;
-            let d = 2.0 * b;
-            Coefficients {
-                C_A: d * o.height * o.mass * o.period.powi(2) / four_pi2,
-                C_B: j_o + o.inertia + o.mass * (b * b + o.height.powi(2))
-                    - d * o.mass * o.period.powi(2) / four_pi2 * s_ratio * zmax,
-                C_C: (m.body_mass + o.mass) * m.g * b
-                    - (o.mass * o.height * s_ratio * zmax + excited),
-            }
-        }
-    }
-}
-
-/// [`angular_acceleration`] of [`mechanism_coefficients`], accepting `C_A = 0` (then the root
-/// of the linear equation `C_B theta'' + C_C = 0`).
-pub fn mechanism_estimate(m: &crate::mechanism::Mechanism, s_ratio: f64, zmax: f64) -> Rocking {
-    let c = mechanism_coefficients(m, s_ratio, zmax);
-    if c.C_A == 0.0 {
-        if c.C_C >= 0.0 {
-            Rocking::NoRocking
-        } else {
-            Rocking::Rocks(-c.C_C / c.C_B)
-        }
-    } else {
-        angular_acceleration(&c)
     }
 }

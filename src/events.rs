@@ -85,7 +85,7 @@ pub fn detect(s: &Series, threshold: f64) -> Events {
         // Landing: an edge goes from up to down.
         for e in [Edge::Left, Edge::Right] {
             if lifted(i - 1, e) && !lifted(i, e) {
-                let l = landing(s, i, e, threshold);
+                let l = landing(s, i, e);
                 match last_landing[slot(e)] {
                     Some((k, tl)) if l.t - tl < DEBOUNCE => {
                         // A bounce: the same landing, settled after this touch.
@@ -129,7 +129,7 @@ fn uplift(s: &Series, i: usize, e: Edge) -> f64 {
 }
 
 /// Builds the landing of edge `e`, which went below the threshold at sample `i`.
-fn landing(s: &Series, i: usize, e: Edge, threshold: f64) -> Landing {
+fn landing(s: &Series, i: usize, e: Edge) -> Landing {
     let n = s.len();
     let dt = s.dt().max(1e-12);
     // Contact time: the uplift crosses zero at or after sample i - 1.
@@ -195,7 +195,6 @@ fn landing(s: &Series, i: usize, e: Edge, threshold: f64) -> Landing {
         }
         None => s.omega[(ic + 1).min(n - 1)],
     };
-    let _ = threshold;
     Landing {
         t: tc,
         edge: e,

@@ -210,9 +210,9 @@ pub fn build(
                 continue;
             }
             let (mut best, mut at) = (0.0f64, i0);
-            for i in i0..=i1.min(n - 1) {
-                if filtered[i].abs() > best {
-                    best = filtered[i].abs();
+            for (i, f) in filtered.iter().enumerate().take(i1.min(n - 1) + 1).skip(i0) {
+                if f.abs() > best {
+                    best = f.abs();
                     at = i;
                 }
             }

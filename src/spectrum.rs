@@ -7,8 +7,8 @@
 //! `sa_abs(T_b, h_b) / pga`.
 //!
 //! Note: the recursion is exact for an input linear between samples; the record's own time
-//! step is refined (each interval split) so that at least 20 steps fall in the shortest
-//! period, which keeps the sampled peak within 1e-3 of the true one.
+//! step is refined (each interval split) so that at least 100 steps fall in a period, which
+//! keeps the sampled peak within (pi/100)^2/2 = 5e-4 of the true one.
 
 use serde::Serialize;
 
@@ -43,9 +43,9 @@ pub fn ordinate(record: &Record, period: f64, damping: f64) -> Result<Ordinate, 
     let dt = record
         .uniform_dt()
         .ok_or_else(|| ArgError::new("record", "needs a uniform time step"))?;
-    // Refine the step: at least 20 steps per period (linear interpolation between samples
+    // Refine the step: at least 100 steps per period (linear interpolation between samples
     // leaves the input unchanged).
-    let split = ((20.0 * dt / period).ceil() as usize).max(1);
+    let split = ((100.0 * dt / period).ceil() as usize).max(1);
     let h = dt / split as f64;
     let mut a = Vec::with_capacity(record.accel.len() * split);
     for i in 0..record.accel.len() {

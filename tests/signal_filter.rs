@@ -24,14 +24,14 @@ fn filtfilt_matches_the_analytic_magnitude_and_has_no_phase_lag() {
             let expected = filter.magnitude(f).powi(2);
             // Least-squares fit of y = a sin + b cos over the middle third.
             let (mut ss, mut sc, mut cc, mut ys, mut yc) = (0.0, 0.0, 0.0, 0.0, 0.0);
-            for i in n / 3..2 * n / 3 {
+            for (i, yi) in y.iter().enumerate().take(2 * n / 3).skip(n / 3) {
                 let ph = 2.0 * PI * f * i as f64 / fs;
                 let (s, c) = ph.sin_cos();
                 ss += s * s;
                 sc += s * c;
                 cc += c * c;
-                ys += y[i] * s;
-                yc += y[i] * c;
+                ys += yi * s;
+                yc += yi * c;
             }
             let det = ss * cc - sc * sc;
             let a = (ys * cc - yc * sc) / det;

@@ -33,6 +33,11 @@ fn sine_at_resonance_gives_the_steady_state_amplification() {
         let o = spectrum::ordinate(&record(dt, a), t, h).unwrap();
         let expected = (1.0 + 4.0 * h * h).sqrt() / (2.0 * h);
         let rel = (o.sa_abs - expected).abs() / expected;
+        eprintln!(
+            "h {h}: sa_abs {:.5}, steady state {expected:.5}, {:.4} %",
+            o.sa_abs,
+            100.0 * rel
+        );
         assert!(
             rel < 1e-3,
             "h {h}: sa_abs {:.5}, expected {expected:.5} ({:.3} %)",
@@ -67,6 +72,11 @@ fn single_impulse_matches_the_impulse_response() {
     let ts = (wd / (h * w)).atan() / wd;
     let sd = imp / wd * (-h * w * ts).exp() * (wd * ts).sin();
     let rel = (o.sd - sd).abs() / sd;
+    eprintln!(
+        "impulse: sd {:.6e}, closed form {sd:.6e}, {:.4} %",
+        o.sd,
+        100.0 * rel
+    );
     assert!(
         rel < 5e-4,
         "sd {:.6e}, closed form {sd:.6e} ({:.3} %)",
@@ -75,9 +85,12 @@ fn single_impulse_matches_the_impulse_response() {
     );
 }
 
-/// The recursion against classical RK4 with the record linearly interpolated and a step of
-/// dt/40 on El Centro 1940, for short and long periods: within 0.5 % (RK4's error at that step
-/// is far below; what differs is only the peak's sampling, both at the fine step here).
+/// The spectrum's ordinate (the recursion on its own refined step, at least 100 steps a
+/// period, plus free vibration after the record) against classical RK4 with the record
+/// linearly interpolated and a step of dt/40 on El Centro 1940, for short and long periods,
+/// and the bare recursion on RK4's own fine input. Within 0.5 %: RK4's own error at that step
+/// is below 1e-6; the ordinate samples its peak at >= 100 steps a period, missing it by at most
+/// (pi/100)^2/2 = 5e-4.
 #[test]
 fn nigam_jennings_matches_a_fine_step_integrator_on_el_centro() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/records/elcentro-1940-180.AT2");
@@ -116,10 +129,20 @@ fn nigam_jennings_matches_a_fine_step_integrator_on_el_centro() {
             peak = peak.max((w * w * x + 2.0 * h * w * v).abs());
         }
         let rel = (nj_peak - peak).abs() / peak;
+        let ord = spectrum::ordinate(&rec, period, h).unwrap().sa_abs;
+        let rel_ord = (ord - peak).abs() / peak;
+        eprintln!(
+            "T {period} h {h}: recursion {nj_peak:.5}, ordinate {ord:.5}, RK4 {peak:.5}: {:.4} % / {:.4} %",
+            100.0 * rel,
+            100.0 * rel_ord
+        );
         assert!(
             rel < 5e-3,
-            "T {period} h {h}: recursion {nj_peak:.5}, RK4 {peak:.5} ({:.3} %)",
-            100.0 * rel
+            "T {period} h {h}: recursion {nj_peak:.5}, RK4 {peak:.5}"
+        );
+        assert!(
+            rel_ord < 5e-3,
+            "T {period} h {h}: ordinate {ord:.5}, RK4 {peak:.5}"
         );
     }
 }

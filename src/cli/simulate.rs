@@ -216,7 +216,7 @@ pub struct Args {
 /// The exaggeration that shows the largest tilt as about 0.1 rad (1, 2 or 5 times a power of
 /// ten).
 pub fn auto_exaggeration(max_theta: f64) -> f64 {
-    if !(max_theta > 0.0) {
+    if max_theta.is_nan() || max_theta <= 0.0 {
         return 1.0;
     }
     let raw = (0.1 / max_theta).max(1.0);

@@ -313,21 +313,20 @@ fn sweep(models: &std::path::Path) -> Result<()> {
     for dt in [2e-4, 1e-4, 2.5e-5] {
         rows.push((format!("dt {dt:e}"), SimSettings { dt, ..base }));
     }
-    for substeps in [4] {
-        rows.push((
-            format!("substeps {substeps}"),
-            SimSettings { substeps, ..base },
-        ));
-    }
-    for pgs in [4] {
-        rows.push((
-            format!("pgs iterations {pgs}"),
-            SimSettings {
-                pgs_iterations: pgs,
-                ..base
-            },
-        ));
-    }
+    rows.push((
+        "substeps 4".into(),
+        SimSettings {
+            substeps: 4,
+            ..base
+        },
+    ));
+    rows.push((
+        "pgs iterations 4".into(),
+        SimSettings {
+            pgs_iterations: 4,
+            ..base
+        },
+    ));
     for hz in [100.0, 10000.0] {
         rows.push((
             format!("contact {hz} Hz"),
@@ -337,15 +336,13 @@ fn sweep(models: &std::path::Path) -> Result<()> {
             },
         ));
     }
-    for z in [1.0] {
-        rows.push((
-            format!("contact damping {z}"),
-            SimSettings {
-                contact_damping: z,
-                ..base
-            },
-        ));
-    }
+    rows.push((
+        "contact damping 1".into(),
+        SimSettings {
+            contact_damping: 1.0,
+            ..base
+        },
+    ));
     for pd in [0.0, 0.02] {
         rows.push((
             format!("prediction {pd} m"),

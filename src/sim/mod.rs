@@ -134,15 +134,13 @@ impl Scene {
 
         let b = mech.half_width;
         let extent = 4.0 * b.max(mech.body_height) + 10.0;
-        let foundation_builder = match settings.frame {
-            Frame::Ground => RigidBodyBuilder::fixed(),
-            Frame::Inertial => RigidBodyBuilder::kinematic_velocity_based().linvel(Vector::new(
-                ground.velocity(0.0) + init_ground_velocity(ground),
-                0.0,
-                0.0,
-            )),
-        }
-        .translation(Vector::new(0.0, -1.0, 0.0));
+        let foundation_builder =
+            match settings.frame {
+                Frame::Ground => RigidBodyBuilder::fixed(),
+                Frame::Inertial => RigidBodyBuilder::kinematic_velocity_based()
+                    .linvel(Vector::new(ground.velocity(0.0), 0.0, 0.0)),
+            }
+            .translation(Vector::new(0.0, -1.0, 0.0));
         let foundation = world.insert_body(foundation_builder);
         let foundation_collider = world.insert_collider(
             ColliderBuilder::cuboid(extent, 1.0, extent)
@@ -158,7 +156,11 @@ impl Scene {
         let (s, c) = init.theta.sin_cos();
         let origin = Vector::new(pivot_x - c * pivot_x, -s * pivot_x, 0.0);
         let rot = Rotation::from_rotation_z(init.theta);
-        let base_v = init_ground_velocity_frame(ground, settings);
+        // The body starts at rest relative to the foundation.
+        let base_v = match settings.frame {
+            Frame::Ground => 0.0,
+            Frame::Inertial => ground.velocity(0.0),
+        };
         let com_local = Vector::new(0.0, mech.body_cg_height, 0.0);
         let com_world = origin + rot * com_local;
         let pivot_world = Vector::new(pivot_x, 0.0, 0.0);
@@ -372,7 +374,7 @@ impl Scene {
         self.world.gravity = Vector::new(0.0, -self.mech.g * gs, 0.0);
         let ground_frame = self.settings.frame == Frame::Ground;
         if !ground_frame {
-            let v = self.ground.velocity(self.t + dt) + init_ground_velocity(&self.ground);
+            let v = self.ground.velocity(self.t + dt);
             self.world.bodies[self.foundation].set_linvel(Vector::new(v, 0.0, 0.0), true);
         }
         let spring = self.spring_state();
@@ -560,18 +562,6 @@ impl Scene {
         }
         let f = f * (sign / self.settings.dt);
         (f.x, f.y)
-    }
-}
-
-/// The foundation's initial velocity offset: zero (runs start with the ground at rest).
-fn init_ground_velocity(_ground: &GroundMotion) -> f64 {
-    0.0
-}
-
-fn init_ground_velocity_frame(ground: &GroundMotion, s: &SimSettings) -> f64 {
-    match s.frame {
-        Frame::Ground => 0.0,
-        Frame::Inertial => ground.velocity(0.0) + init_ground_velocity(ground),
     }
 }
 
