@@ -392,6 +392,19 @@ fn parse_at2_header(line: &str) -> Option<(usize, f64)> {
     }
 }
 
+/// Reads a record by its file extension: `.AT2` (any case) as PEER (in g), anything else as
+/// two-column CSV with the acceleration in `csv_unit`.
+pub fn read_record(path: &Path, csv_unit: AccelUnit) -> Result<Record, RecordError> {
+    let at2 = path
+        .extension()
+        .is_some_and(|e| e.to_string_lossy().eq_ignore_ascii_case("at2"));
+    if at2 {
+        read_at2(path)
+    } else {
+        read_csv(path, csv_unit)
+    }
+}
+
 /// Units of the acceleration column of a CSV record.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum AccelUnit {

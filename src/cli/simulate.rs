@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context, Result};
 use serde_json::json;
 
-use tankrock::excitation::{self, AccelUnit, GroundMotion};
+use tankrock::excitation::{AccelUnit, GroundMotion};
 use tankrock::mechanism::OscillatorMode;
 use tankrock::model::{self, Model};
 use tankrock::ode::LandingRule;
@@ -62,6 +62,15 @@ pub enum CsvUnit {
     Mps2,
     /// g (9.80665 m/s^2).
     G,
+}
+
+impl From<CsvUnit> for AccelUnit {
+    fn from(u: CsvUnit) -> Self {
+        match u {
+            CsvUnit::Mps2 => AccelUnit::MetresPerSecondSquared,
+            CsvUnit::G => AccelUnit::G,
+        }
+    }
 }
 
 /// Arguments of the engine and the analogue.
@@ -254,20 +263,8 @@ pub fn ground_motion(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
         if m.protocol.is_some() || m.amplitude.is_some() || m.period.is_some() {
             bail!("--record cannot be combined with --protocol, --amplitude or --period");
         }
-        let ext = path
-            .extension()
-            .map(|e| e.to_string_lossy().to_ascii_lowercase())
-            .unwrap_or_default();
-        let rec = if ext == "at2" {
-            excitation::read_at2(path)?
-        } else {
-            let unit = match m.record_unit {
-                CsvUnit::Mps2 => AccelUnit::MetresPerSecondSquared,
-                CsvUnit::G => AccelUnit::G,
-            };
-            excitation::read_csv(path, unit)?
-        };
-        return Ok(GroundMotion::Record(rec.scaled(m.scale)));
+        let rec = super::spectrum::read_record(path, m.record_unit, m.scale)?;
+        return Ok(GroundMotion::Record(rec));
     }
     if let Some(a) = m.amplitude {
         finite("--amplitude", a)?;

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Result};
 use serde_json::json;
 
-use tankrock::excitation::{self, AccelUnit};
+use tankrock::excitation;
 use tankrock::{figure, spectrum};
 
 use super::args::{parse_list, parse_range_or_list};
@@ -80,19 +80,7 @@ pub fn read_record(
     if !scale.is_finite() {
         bail!("--scale must be finite, got {scale}");
     }
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    let rec = if ext == "at2" {
-        excitation::read_at2(path)?
-    } else {
-        let u = match unit {
-            CsvUnit::Mps2 => AccelUnit::MetresPerSecondSquared,
-            CsvUnit::G => AccelUnit::G,
-        };
-        excitation::read_csv(path, u)?
-    };
+    let rec = excitation::read_record(path, unit.into())?;
     Ok(rec.scaled(scale))
 }
 

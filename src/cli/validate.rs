@@ -137,6 +137,33 @@ pub enum Which {
     },
 }
 
+/// The paper's tank analogue at 4 % uplift width from `models/lng-51m.toml`.
+fn paper_tank(models: &std::path::Path) -> Result<Mechanism> {
+    let path = models.join("lng-51m.toml");
+    let Model::Tank(t) = model::load(&path)? else {
+        anyhow::bail!("{}: expected a tank model", path.display());
+    };
+    Mechanism::tank(
+        &t,
+        &TankOptions {
+            uplift_width: 0.04,
+            mode: OscillatorMode::Horizontal,
+            pivot_load: true,
+        },
+    )
+    .context("uplift width 0.04 not tabulated in lng-51m.toml")
+}
+
+/// The 2DOF model and its mechanism from `models/twodof.toml`.
+fn twodof(models: &std::path::Path) -> Result<(tankrock::model::TwoDofModel, Mechanism)> {
+    let path = models.join("twodof.toml");
+    let Model::TwoDof(td) = model::load(&path)? else {
+        anyhow::bail!("{}: expected a twodof model", path.display());
+    };
+    let m = Mechanism::twodof(&td);
+    Ok((td, m))
+}
+
 fn default_block() -> BlockModel {
     BlockArgs {
         width: 1.0,
@@ -212,19 +239,7 @@ fn restitution_checks(
         start: 0.0,
         duration: 0.0,
     };
-    let tank_path = models.join("lng-51m.toml");
-    let Model::Tank(t) = model::load(&tank_path)? else {
-        anyhow::bail!("{}: expected a tank model", tank_path.display());
-    };
-    let tank = Mechanism::tank(
-        &t,
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .context("uplift width 0.04 not tabulated")?;
+    let tank = paper_tank(models)?;
     let mut rocking = Vec::new();
     for e in [0.0, 0.3, 0.5, 0.7, 0.9] {
         let init = InitialState {
@@ -266,26 +281,10 @@ fn energy_checks(b: &BlockModel, s: &SimSettings) -> Result<(Vec<Check>, serde_j
 }
 
 fn core_checks(models: &std::path::Path, s: &SimSettings) -> Result<Vec<Check>> {
-    let twodof_path = models.join("twodof.toml");
-    let Model::TwoDof(td) = model::load(&twodof_path)? else {
-        anyhow::bail!("{}: expected a twodof model", twodof_path.display());
-    };
-    let m = Mechanism::twodof(&td);
+    let (td, m) = twodof(models)?;
     let (eth, ex) =
         validate::twodof_agreement(&m, 1.5, td.t_1, s).map_err(|e| anyhow::anyhow!("{e}"))?;
-    let tank_path = models.join("lng-51m.toml");
-    let Model::Tank(t) = model::load(&tank_path)? else {
-        anyhow::bail!("{}: expected a tank model", tank_path.display());
-    };
-    let tank = Mechanism::tank(
-        &t,
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .context("uplift width 0.04 not tabulated")?;
+    let tank = paper_tank(models)?;
     let g = validate::anchored_growth(&tank, 10, s).map_err(|e| anyhow::anyhow!("{e}"))?;
     Ok(vec![
         Check::at_most(
@@ -362,24 +361,8 @@ fn sweep(models: &std::path::Path) -> Result<()> {
         ));
     }
     let b = default_block();
-    let twodof_path = models.join("twodof.toml");
-    let Model::TwoDof(td) = model::load(&twodof_path)? else {
-        anyhow::bail!("{}: expected a twodof model", twodof_path.display());
-    };
-    let m2 = Mechanism::twodof(&td);
-    let tank_path = models.join("lng-51m.toml");
-    let Model::Tank(t) = model::load(&tank_path)? else {
-        anyhow::bail!("{}: expected a tank model", tank_path.display());
-    };
-    let tank = Mechanism::tank(
-        &t,
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .context("uplift width 0.04 not tabulated")?;
+    let (td, m2) = twodof(models)?;
+    let tank = paper_tank(models)?;
     println!("| settings | first impact err | worst ratio err (5 impacts) | slip mm | bounces | 2DOF theta err | tank FE uplift L/R mm | tank us/step |");
     println!("|---|---|---|---|---|---|---|---|");
     for (name, s) in rows {
