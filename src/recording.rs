@@ -487,6 +487,14 @@ fn log_all(rec: &RecordingStream, input: &RecordingInput<'_>) -> rerun::Recordin
     }
     let mut log_t = Vec::new();
     let mut log_text = Vec::new();
+    if out.events.onset.is_none() {
+        log_t.push(0.0);
+        log_text.push(format!(
+            "no uplift: neither edge left the ground (largest lifts: left {:.4} mm, right {:.4} mm)",
+            r.max_uplift_left * 1e3,
+            r.max_uplift_right * 1e3
+        ));
+    }
     if let Some(o) = out.events.onset {
         log_t.push(o.t);
         log_text.push(format!(

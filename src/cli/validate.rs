@@ -80,6 +80,10 @@ pub enum Which {
         /// Number of impacts compared.
         #[arg(long, value_name = "N", default_value_t = 5)]
         impacts: usize,
+        /// Also write a Rerun recording of the free-rocking run, with the direct integration
+        /// (Housner's rule) under compare/ode/....
+        #[arg(long, value_name = "FILE")]
+        rrd: Option<PathBuf>,
         /// One JSON object: {"checks": [...], "theory": [...], "measured": [...]}.
         #[arg(long)]
         json: bool,
@@ -411,6 +415,55 @@ fn sweep(models: &std::path::Path) -> Result<()> {
     Ok(())
 }
 
+/// The free-rocking run of `validate housner` as a recording, beside the direct integration.
+fn housner_recording(
+    path: &std::path::Path,
+    b: &BlockModel,
+    ratio: f64,
+    details: &serde_json::Value,
+    s: &SimSettings,
+) -> Result<()> {
+    let model = Model::Block(b.clone());
+    let still = GroundMotion::Pulse {
+        amplitude: 0.0,
+        start: 0.0,
+        duration: 0.0,
+    };
+    let end = details["theory"]
+        .as_array()
+        .and_then(|t| t.last())
+        .and_then(|i| i["t"].as_f64())
+        .unwrap_or(2.0)
+        + 0.8;
+    let mut opts = tankrock::run::RunOptions {
+        sim: *s,
+        end,
+        ..Default::default()
+    };
+    opts.init.theta = -ratio * b.alpha();
+    let rapier = tankrock::run::run(&model, &still, &opts, |_| {})?;
+    opts.engine = tankrock::run::Engine::Ode;
+    let ode = tankrock::run::run(&model, &still, &opts, |_| {})?;
+    tankrock::recording::write(
+        path,
+        &tankrock::recording::RecordingInput {
+            name: format!("Housner block {} x {} m", b.width, b.height),
+            model_text: format!("{b:#?}"),
+            command: std::env::args().collect::<Vec<_>>().join(" "),
+            settings: serde_json::to_string_pretty(
+                &serde_json::json!({"sim": s, "details": details}),
+            )
+            .unwrap_or_default(),
+            outcome: &rapier,
+            restitution: 0.0,
+            compare: vec![("ode".to_string(), &ode)],
+            exaggeration: 1.0,
+            rate_hz: 500.0,
+        },
+    )?;
+    Ok(())
+}
+
 fn print_table(checks: &[Check]) {
     println!(
         "{:<62} {:>13} {:>13} {:>10} {:>9} {:>5}",
@@ -439,9 +492,14 @@ pub fn run(args: Args) -> Result<u8> {
             block,
             theta0_ratio,
             impacts,
+            rrd,
             json,
         } => {
-            let (c, e) = housner_checks(&block.block()?, theta0_ratio, impacts, &s)?;
+            let b = block.block()?;
+            let (c, e) = housner_checks(&b, theta0_ratio, impacts, &s)?;
+            if let Some(path) = rrd {
+                housner_recording(&path, &b, theta0_ratio, &e, &s)?;
+            }
             (c, e, json)
         }
         Which::Onset {
