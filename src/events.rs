@@ -32,14 +32,7 @@ pub fn detect(s: &Series, threshold: f64) -> Events {
     if n < 2 {
         return ev;
     }
-    let support = |i: usize| -> Support {
-        match (s.uplift_left[i] > threshold, s.uplift_right[i] > threshold) {
-            (false, false) => Support::Flat,
-            (false, true) => Support::Left,
-            (true, false) => Support::Right,
-            (true, true) => Support::Airborne,
-        }
-    };
+    let support = |i: usize| Support::from_uplift(s.uplift_left[i], s.uplift_right[i], threshold);
     let lifted = |i: usize, e: Edge| match e {
         Edge::Left => s.uplift_left[i] > threshold,
         Edge::Right => s.uplift_right[i] > threshold,

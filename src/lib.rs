@@ -12,6 +12,7 @@
 //! Section 4, with `S` from [`magnification`], paper Fig. 9). [`run`] strings them together.
 
 pub mod analytic;
+pub mod atomic;
 pub mod deamplify;
 pub mod error;
 pub mod events;

@@ -50,6 +50,17 @@ pub enum Support {
 }
 
 impl Support {
+    /// What touches the ground given the uplift of the left and right rim points (m): an edge
+    /// is off the ground when its uplift exceeds `threshold` (m).
+    pub fn from_uplift(left: f64, right: f64, threshold: f64) -> Support {
+        match (left > threshold, right > threshold) {
+            (false, false) => Support::Flat,
+            (false, true) => Support::Left,
+            (true, false) => Support::Right,
+            (true, true) => Support::Airborne,
+        }
+    }
+
     /// Numeric code for CSV: 0 flat, -1 left pivot, 1 right pivot, 2 airborne.
     pub fn code(self) -> i8 {
         match self {

@@ -101,14 +101,7 @@ fn werr(path: &Path, e: impl std::fmt::Display) -> RecordingError {
 
 /// Writes `input` to `path` (atomically; see the module docs).
 pub fn write(path: &Path, input: &RecordingInput<'_>) -> Result<RrdSummary, RecordingError> {
-    let tmp = {
-        let mut name = path
-            .file_name()
-            .map(|n| n.to_os_string())
-            .unwrap_or_default();
-        name.push(".partial");
-        path.with_file_name(name)
-    };
+    let tmp = crate::atomic::partial_path(path);
     let result = (|| {
         let rec = RecordingStreamBuilder::new("tankrock")
             .recording_name(input.name.clone())

@@ -753,10 +753,5 @@ pub fn write_csv(path: &Path, out: &Outcome) -> Result<()> {
 
 /// A temporary sibling of `path` for atomic writes.
 pub fn tmp_path(path: &Path) -> PathBuf {
-    let mut name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
-    name.push(".partial");
-    path.with_file_name(name)
+    tankrock::atomic::partial_path(path)
 }

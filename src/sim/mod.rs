@@ -476,12 +476,7 @@ impl Scene {
         };
         self.last_slip = slip;
 
-        self.last_support = match (uplift_left > thr, uplift_right > thr) {
-            (false, false) => Support::Flat,
-            (false, true) => Support::Left,
-            (true, false) => Support::Right,
-            (true, true) => Support::Airborne,
-        };
+        self.last_support = Support::from_uplift(uplift_left, uplift_right, thr);
         let sample = Sample {
             t,
             ground_accel: z,
@@ -681,12 +676,7 @@ pub fn run(
         s.base_shear.push(x.base_shear);
         s.reaction.push(x.reaction);
         s.support
-            .push(match (x.uplift_left > thr, x.uplift_right > thr) {
-                (false, false) => Support::Flat,
-                (false, true) => Support::Left,
-                (true, false) => Support::Right,
-                (true, true) => Support::Airborne,
-            });
+            .push(Support::from_uplift(x.uplift_left, x.uplift_right, thr));
     };
     // The initial state as sample 0 (forces unknown before the first step: the static weight).
     let (l, r) = scene.rim_points();
