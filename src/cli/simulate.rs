@@ -92,34 +92,39 @@ pub struct EngineArgs {
     #[arg(long, value_enum, default_value_t = OnOff::On)]
     pub pivot_load: OnOff,
     /// Restitution coefficient: set on the Rapier colliders; for --engine ode it selects the
-    /// restitution landing rule (theta'+ = -e theta'-) instead of Housner's.
+    /// restitution landing rule (theta'+ = -e theta'-) instead of Housner's. Default 0 (Rapier)
+    /// and Housner's rule (direct integration).
     #[arg(long, value_name = "E")]
     pub restitution: Option<f64>,
-    /// Rapier time step, s (also the output interval of the direct integrator).
+    /// Rapier time step, s (also the output interval of the direct integrator). Default 5e-5,
+    /// chosen by `tankrock validate sweep`.
     #[arg(long, value_name = "S")]
     pub dt: Option<f64>,
-    /// Rapier solver substeps.
+    /// Rapier solver substeps. Default 1 (the explicit spring needs it).
     #[arg(long, value_name = "N")]
     pub substeps: Option<usize>,
-    /// Projected Gauss-Seidel iterations per substep.
+    /// Projected Gauss-Seidel iterations per substep. Default 1.
     #[arg(long, value_name = "N")]
     pub pgs_iterations: Option<usize>,
-    /// Natural frequency of the soft contact, Hz.
+    /// Natural frequency of the soft contact, Hz. Default 1000.
     #[arg(long, value_name = "HZ")]
     pub contact_hz: Option<f64>,
     /// Anchor the body (no rocking, no sliding): the oscillator alone.
     #[arg(long)]
     pub anchored: bool,
-    /// Damping ratio of the soft contact.
+    /// Damping ratio of the soft contact. Default 10.
     #[arg(long, value_name = "ZETA")]
     pub contact_damping: Option<f64>,
-    /// Contact geometry of the base: cuboid, cylinder or hull:N (an N-gon prism).
+    /// Contact geometry of the base: cuboid, cylinder or hull:N (an N-gon prism). Default
+    /// cuboid.
     #[arg(long, value_name = "GEOMETRY")]
     pub geometry: Option<String>,
-    /// Coulomb friction coefficient of the contact.
+    /// Coulomb friction coefficient of the contact. Default 10, which mirrors the paper's FE
+    /// model (its bottom plate was constrained not to slide); 0.5-1 is a physical value.
     #[arg(long, value_name = "MU")]
     pub friction: Option<f64>,
-    /// Frame: ground (fixed foundation, pseudo-forces) or inertial (moving foundation).
+    /// Frame: ground (fixed foundation, pseudo-forces; the default) or inertial (moving
+    /// foundation; every part then feels the ground through the contact).
     #[arg(long, value_enum)]
     pub frame: Option<FrameArg>,
     /// Low-pass cut-off of the angular acceleration, Hz (the paper: 3 Hz).
