@@ -91,25 +91,18 @@ fn summarise(
     width: f64,
 ) -> Run {
     let ls = &out.events.landings;
-    let useful: Vec<_> = ls.iter().filter(|l| l.omega_before.abs() > 1e-6).collect();
-    let n = useful.len().max(1) as f64;
-    let e_mag = useful
-        .iter()
-        .map(|l| (l.omega_after / l.omega_before).abs())
-        .sum::<f64>()
-        / n;
-    let e_sgn = useful.iter().map(|l| l.restitution()).sum::<f64>() / n;
+    let (e_mag, e_sgn) = out
+        .events
+        .effective_restitution()
+        .unwrap_or((f64::NAN, f64::NAN));
     let zmax = out.report.zmax;
+    let params = match model {
+        Model::Tank(t) => crate::analytic::Parameters::from_tank(t, width, true),
+        _ => None,
+    };
+    // With a record, S is the spectrum's constant; otherwise the report's S(t).
     let estimate_at = |s: f64| -> Option<f64> {
-        let s = s_record.unwrap_or(s);
-        match model {
-            Model::Tank(t) => crate::analytic::Parameters::from_tank(t, width, true)
-                .and_then(|p| crate::analytic::estimate(&p, s, zmax).theta_ddot()),
-            _ => match crate::analytic::mechanism_estimate(&out.mechanism, s, zmax) {
-                crate::analytic::Rocking::Rocks(x) => Some(x),
-                _ => None,
-            },
-        }
+        crate::report::closed_form(params.as_ref(), &out.mechanism, s_record.unwrap_or(s), zmax)
     };
     let mut rows = Vec::new();
     let mut before_first = None;
@@ -151,8 +144,8 @@ fn summarise(
     };
     Run {
         restitution: e,
-        effective_restitution: if useful.is_empty() { f64::NAN } else { e_mag },
-        effective_signed: if useful.is_empty() { f64::NAN } else { e_sgn },
+        effective_restitution: e_mag,
+        effective_signed: e_sgn,
         landings_seen: ls.len(),
         landings: rows,
         before_first,

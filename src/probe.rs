@@ -184,3 +184,27 @@ pub struct Events {
     /// on the ground; a contact cannot pull), s.
     pub tension: Vec<f64>,
 }
+
+impl Events {
+    /// Effective landing restitution over the landings that arrived with a measurable angular
+    /// velocity (|omega_before| > 1e-6 rad/s): the mean `|omega_after / omega_before|` and the
+    /// mean signed [`Landing::restitution`]. `None` without such a landing.
+    pub fn effective_restitution(&self) -> Option<(f64, f64)> {
+        let useful: Vec<&Landing> = self
+            .landings
+            .iter()
+            .filter(|l| l.omega_before.abs() > 1e-6)
+            .collect();
+        if useful.is_empty() {
+            return None;
+        }
+        let n = useful.len() as f64;
+        let magnitude = useful
+            .iter()
+            .map(|l| (l.omega_after / l.omega_before).abs())
+            .sum::<f64>()
+            / n;
+        let signed = useful.iter().map(|l| l.restitution()).sum::<f64>() / n;
+        Some((magnitude, signed))
+    }
+}

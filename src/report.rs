@@ -179,22 +179,22 @@ pub fn build(
         vec![0.0; n]
     };
     let params = tank.and_then(|(t, w)| Parameters::from_tank(t, w, true));
-    let eq16 = |s: f64| -> Option<f64> {
-        match &params {
-            Some(p) => analytic::estimate(p, s, zmax).theta_ddot(),
-            None => rock(analytic::mechanism_estimate(mech, s, zmax)),
-        }
-    };
+    let eq16 = |s: f64| closed_form(params.as_ref(), mech, s, zmax);
     let model = |s: f64| rock(analytic::mechanism_estimate(mech, s, zmax));
-    let estimate: Vec<f64> = s_ratio.iter().map(|&s| eq16(s).unwrap_or(0.0)).collect();
     let estimate_model: Vec<f64> = s_ratio.iter().map(|&s| model(s).unwrap_or(0.0)).collect();
-    let (mut eq18, mut eq19a, mut eq19b) = (Vec::new(), Vec::new(), Vec::new());
-    if let Some(p) = &params {
-        for &s in &s_ratio {
-            let e = analytic::estimate(p, s, zmax);
-            eq18.push(e.bulging_accel);
-            eq19a.push(e.base_shear);
-            eq19b.push(e.reaction);
+    // One evaluation of the closed form per sample gives Eq. (16), (18), (19a) and (19b).
+    let (mut estimate, mut eq18, mut eq19a, mut eq19b) =
+        (Vec::with_capacity(n), Vec::new(), Vec::new(), Vec::new());
+    for &s in &s_ratio {
+        match &params {
+            Some(p) => {
+                let e = analytic::estimate(p, s, zmax);
+                estimate.push(e.theta_ddot().unwrap_or(0.0));
+                eq18.push(e.bulging_accel);
+                eq19a.push(e.base_shear);
+                eq19b.push(e.reaction);
+            }
+            None => estimate.push(model(s).unwrap_or(0.0)),
         }
     }
 
@@ -254,6 +254,21 @@ pub fn build(
         zmax,
         filter,
     })
+}
+
+/// The estimate the reports put beside a simulated peak: Eq. (16) with the paper's parameters
+/// when they are given (tank models), else the simulated mechanism's own closed form; rad/s^2,
+/// `None` when no rocking is predicted.
+pub fn closed_form(
+    params: Option<&Parameters>,
+    mech: &Mechanism,
+    s_ratio: f64,
+    zmax: f64,
+) -> Option<f64> {
+    match params {
+        Some(p) => analytic::estimate(p, s_ratio, zmax).theta_ddot(),
+        None => rock(analytic::mechanism_estimate(mech, s_ratio, zmax)),
+    }
 }
 
 fn rock(r: Rocking) -> Option<f64> {

@@ -204,20 +204,7 @@ fn run_case(
             let r = &out.report;
             let ev = &out.events;
             let first = r.peaks.iter().find(|p| p.landing == 1);
-            let useful: Vec<_> = ev
-                .landings
-                .iter()
-                .filter(|l| l.omega_before.abs() > 1e-6)
-                .collect();
-            let e_eff = if useful.is_empty() {
-                f64::NAN
-            } else {
-                useful
-                    .iter()
-                    .map(|l| (l.omega_after / l.omega_before).abs())
-                    .sum::<f64>()
-                    / useful.len() as f64
-            };
+            let e_eff = ev.effective_restitution().map_or(f64::NAN, |e| e.0);
             let f = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
             let _ = write!(
                 row,
