@@ -72,7 +72,6 @@ pub fn deamplify(
         .map(|&e| {
             let mut opts = *base;
             opts.sim.restitution = e;
-            opts.landing = crate::ode::LandingRule::Restitution(e);
             let out = run::run(model, ground, &opts, |_| {})?;
             Ok((
                 summarise(model, &out, e, landings, s_record, opts.tank.uplift_width),

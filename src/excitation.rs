@@ -115,6 +115,18 @@ impl GroundMotion {
         }
     }
 
+    /// The same motion with every acceleration multiplied by `k`.
+    pub fn scaled(&self, k: f64) -> GroundMotion {
+        let mut g = self.clone();
+        match &mut g {
+            GroundMotion::Harmonic { amplitude, .. } | GroundMotion::Pulse { amplitude, .. } => {
+                *amplitude *= k
+            }
+            GroundMotion::Record(r) => r.accel.iter_mut().for_each(|a| *a *= k),
+        }
+        g
+    }
+
     /// Ground acceleration at `t`, m/s^2.
     pub fn accel(&self, t: f64) -> f64 {
         match self {

@@ -10,6 +10,9 @@
 //! integration) or [`sim`] (the Rapier scene) -> [`probe`] (time series) and [`events`] ->
 //! [`signal`] (filter) -> [`report`] (peaks beside [`analytic`], the paper's closed form,
 //! Section 4, with `S` from [`magnification`], paper Fig. 9). [`run`] strings them together.
+//!
+//! Both engines share the mechanism's dynamics in generalized coordinates ([`planar`]),
+//! Newton's impact law at the rim points ([`impact`]) and the event model ([`events`]).
 
 pub mod analytic;
 pub mod atomic;
@@ -18,10 +21,13 @@ pub mod error;
 pub mod events;
 pub mod excitation;
 pub mod figure;
+pub mod impact;
+pub mod integrate;
 pub mod magnification;
 pub mod mechanism;
 pub mod model;
 pub mod ode;
+pub mod planar;
 pub mod probe;
 pub mod recording;
 pub mod report;

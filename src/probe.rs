@@ -1,4 +1,5 @@
-//! Probes: the time series every engine records at every output step, and the events.
+//! Probes: the time series every engine records at every output step (the events are in
+//! [`crate::events`]).
 //!
 //! Conventions (both engines): the excitation plane is X (horizontal, positive to the right)
 //! and Y (up); the rotation `theta` is counter-clockwise positive, so `theta > 0` is rocking on
@@ -61,6 +62,16 @@ impl Support {
         }
     }
 
+    /// What touches the ground given which rim points touch (left, right).
+    pub fn from_touching(touching: [bool; 2]) -> Support {
+        match touching {
+            [true, true] => Support::Flat,
+            [true, false] => Support::Left,
+            [false, true] => Support::Right,
+            [false, false] => Support::Airborne,
+        }
+    }
+
     /// Numeric code for CSV: 0 flat, -1 left pivot, 1 right pivot, 2 airborne.
     pub fn code(self) -> i8 {
         match self {
@@ -99,11 +110,92 @@ pub struct Series {
     pub base_shear: Vec<f64>,
     /// Vertical reaction of the foundation, N.
     pub reaction: Vec<f64>,
+    /// Normal contact force at the left rim point, N.
+    pub contact_left: Vec<f64>,
+    /// Normal contact force at the right rim point, N.
+    pub contact_right: Vec<f64>,
     /// What touches the ground.
     pub support: Vec<Support>,
 }
 
+/// One probe sample (see [`Series`] for the meaning of each field).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Ground acceleration, m/s^2.
+    pub ground_accel: f64,
+    /// Rotation, rad.
+    pub theta: f64,
+    /// Angular velocity, rad/s.
+    pub omega: f64,
+    /// Angular acceleration, rad/s^2.
+    pub theta_ddot: f64,
+    /// Lift of the left rim point, m.
+    pub uplift_left: f64,
+    /// Lift of the right rim point, m.
+    pub uplift_right: f64,
+    /// Spring displacement, m.
+    pub bulging_disp: f64,
+    /// Absolute horizontal acceleration of the oscillator, m/s^2.
+    pub bulging_abs_accel: f64,
+    /// Horizontal contact force on the body, N.
+    pub base_shear: f64,
+    /// Vertical contact force on the body, N.
+    pub reaction: f64,
+    /// Normal contact force at the left rim point, N.
+    pub contact_left: f64,
+    /// Normal contact force at the right rim point, N.
+    pub contact_right: f64,
+    /// What touches the ground.
+    pub support: Support,
+    /// Horizontal slip of the base relative to the foundation, m (Rapier).
+    pub slip: f64,
+}
+
 impl Series {
+    /// An empty series with room for `n` samples.
+    pub fn with_capacity(n: usize) -> Self {
+        let v = || Vec::with_capacity(n);
+        Series {
+            t: v(),
+            ground_accel: v(),
+            theta: v(),
+            omega: v(),
+            theta_ddot: v(),
+            theta_ddot_smooth: v(),
+            uplift_left: v(),
+            uplift_right: v(),
+            bulging_disp: v(),
+            bulging_abs_accel: v(),
+            base_shear: v(),
+            reaction: v(),
+            contact_left: v(),
+            contact_right: v(),
+            support: Vec::with_capacity(n),
+        }
+    }
+
+    /// Appends one sample (the raw angular acceleration also goes to `theta_ddot_smooth`,
+    /// which [`crate::events::remove_impulses`] rewrites).
+    pub fn push(&mut self, x: &Sample) {
+        self.t.push(x.t);
+        self.ground_accel.push(x.ground_accel);
+        self.theta.push(x.theta);
+        self.omega.push(x.omega);
+        self.theta_ddot.push(x.theta_ddot);
+        self.theta_ddot_smooth.push(x.theta_ddot);
+        self.uplift_left.push(x.uplift_left);
+        self.uplift_right.push(x.uplift_right);
+        self.bulging_disp.push(x.bulging_disp);
+        self.bulging_abs_accel.push(x.bulging_abs_accel);
+        self.base_shear.push(x.base_shear);
+        self.reaction.push(x.reaction);
+        self.contact_left.push(x.contact_left);
+        self.contact_right.push(x.contact_right);
+        self.support.push(x.support);
+    }
+
     /// Number of samples.
     pub fn len(&self) -> usize {
         self.t.len()
@@ -119,92 +211,5 @@ impl Series {
         } else {
             (self.t[self.t.len() - 1] - self.t[0]) / (self.t.len() - 1) as f64
         }
-    }
-}
-
-/// Uplift onset: the first time an edge leaves the ground.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Onset {
-    /// Time, s.
-    pub t: f64,
-    /// The edge that lifts.
-    pub edge: Edge,
-    /// The edge the body pivots on.
-    pub pivot: Edge,
-}
-
-/// A landing: a lifted edge comes back to the ground.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Landing {
-    /// Time of contact, s.
-    pub t: f64,
-    /// The edge that lands.
-    pub edge: Edge,
-    /// Angular velocity just before contact, rad/s.
-    pub omega_before: f64,
-    /// Settled angular velocity after the landing, rad/s (0 for a dead stop).
-    pub omega_after: f64,
-}
-
-impl Landing {
-    /// Effective restitution `-omega_after / omega_before` (positive for a rebound on the
-    /// same edge, negative when the body goes on rocking about the landed edge).
-    pub fn restitution(&self) -> f64 {
-        if self.omega_before == 0.0 {
-            0.0
-        } else {
-            -self.omega_after / self.omega_before
-        }
-    }
-}
-
-/// A hop: both edges off the ground at once.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Hop {
-    /// Start, s.
-    pub t: f64,
-    /// Duration, s.
-    pub duration: f64,
-    /// Largest lift of the lower edge during the hop, m.
-    pub height: f64,
-}
-
-/// Events of a run.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
-pub struct Events {
-    /// First uplift, if any.
-    pub onset: Option<Onset>,
-    /// Every uplift start (including the first), time and pivot.
-    pub uplifts: Vec<Onset>,
-    /// Every landing.
-    pub landings: Vec<Landing>,
-    /// Every hop.
-    pub hops: Vec<Hop>,
-    /// Times where the pivot reaction would be negative (the direct integrator keeps the pivot
-    /// on the ground; a contact cannot pull), s.
-    pub tension: Vec<f64>,
-}
-
-impl Events {
-    /// Effective landing restitution over the landings that arrived with a measurable angular
-    /// velocity (|omega_before| > 1e-6 rad/s): the mean `|omega_after / omega_before|` and the
-    /// mean signed [`Landing::restitution`]. `None` without such a landing.
-    pub fn effective_restitution(&self) -> Option<(f64, f64)> {
-        let useful: Vec<&Landing> = self
-            .landings
-            .iter()
-            .filter(|l| l.omega_before.abs() > 1e-6)
-            .collect();
-        if useful.is_empty() {
-            return None;
-        }
-        let n = useful.len() as f64;
-        let magnitude = useful
-            .iter()
-            .map(|l| (l.omega_after / l.omega_before).abs())
-            .sum::<f64>()
-            / n;
-        let signed = useful.iter().map(|l| l.restitution()).sum::<f64>() / n;
-        Some((magnitude, signed))
     }
 }

@@ -13,11 +13,12 @@
 use serde::Serialize;
 
 use crate::analytic::{self, Parameters, Rocking};
+use crate::events::Events;
 use crate::excitation::GroundMotion;
 use crate::magnification::{response_to_samples, Sdof};
 use crate::mechanism::Mechanism;
 use crate::model::TankModel;
-use crate::probe::{Events, Series};
+use crate::probe::Series;
 use crate::signal::Butterworth;
 
 /// Which angular acceleration is filtered.

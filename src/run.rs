@@ -3,11 +3,13 @@
 
 use serde::Serialize;
 
+use crate::events::Events;
 use crate::excitation::GroundMotion;
+use crate::impact::Law;
 use crate::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
 use crate::model::Model;
 use crate::ode::{self, LandingRule, OdeSettings};
-use crate::probe::{Events, Series};
+use crate::probe::Series;
 use crate::report::{self, FilterSettings, Report};
 use crate::sim::{self, SimSettings};
 
@@ -28,7 +30,7 @@ pub struct RunOptions {
     pub engine: Engine,
     /// Rapier settings (also gives the output interval of the direct integrator: `dt`).
     pub sim: SimSettings,
-    /// Landing rule of the direct integrator.
+    /// Landing rule of the direct integrator (restitution and friction from `sim`).
     pub landing: LandingRule,
     /// Tank analogue options (tank models only).
     pub tank: TankOptions,
@@ -45,7 +47,7 @@ impl Default for RunOptions {
         RunOptions {
             engine: Engine::Rapier,
             sim: SimSettings::default(),
-            landing: LandingRule::Housner,
+            landing: LandingRule::Newton,
             tank: TankOptions {
                 uplift_width: 0.04,
                 mode: OscillatorMode::Horizontal,
@@ -126,6 +128,20 @@ pub fn mechanism(model: &Model, opts: &RunOptions) -> Result<Mechanism, RunError
     })
 }
 
+/// The direct integrator's settings for `opts`: output every `dt`, the landing rule with the
+/// run's restitution and friction.
+pub fn ode_settings(opts: &RunOptions) -> OdeSettings {
+    OdeSettings {
+        output_dt: opts.sim.dt,
+        landing: opts.landing,
+        law: Law {
+            restitution: opts.sim.restitution,
+            friction: opts.sim.friction,
+        },
+        ..OdeSettings::default()
+    }
+}
+
 /// Runs `model` under `ground`. `progress` receives the simulated time now and then.
 pub fn run(
     model: &Model,
@@ -140,16 +156,10 @@ pub fn run(
     let (mut series, events, max_slip, steps) = match opts.engine {
         Engine::Rapier => {
             let r = sim::run(&mech, ground, &opts.sim, opts.init, opts.end, progress)?;
-            let ev = crate::events::detect(&r.series, opts.sim.uplift_threshold);
-            (r.series, ev, Some(r.max_slip), r.steps)
+            (r.series, r.events, Some(r.max_slip), r.steps)
         }
         Engine::Ode => {
-            let settings = OdeSettings {
-                output_dt: opts.sim.dt,
-                landing: opts.landing,
-                ..OdeSettings::default()
-            };
-            let r = ode::simulate(&mech, ground, opts.init, opts.end, &settings)?;
+            let r = ode::simulate(&mech, ground, opts.init, opts.end, &ode_settings(opts))?;
             let n = r.series.len();
             (r.series, r.events, None, n)
         }

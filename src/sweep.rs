@@ -169,7 +169,6 @@ fn run_case(
     let get = |p: Param| axes.iter().position(|a| a.param == p).map(|k| values[k]);
     if let Some(e) = get(Param::Restitution) {
         opts.sim.restitution = e;
-        opts.landing = crate::ode::LandingRule::Restitution(e);
     }
     if let Some(w) = get(Param::UpliftWidth) {
         opts.tank.uplift_width = w;

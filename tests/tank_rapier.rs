@@ -76,7 +76,7 @@ fn uplift_is_reciprocal_under_the_fe_protocol() {
     let ground = GroundMotion::fe_protocol(1.0);
     let s = SimSettings::default();
     let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
-    let ev = tankrock::events::detect(&r.series, s.uplift_threshold);
+    let ev = &r.events;
     let l = r.series.uplift_left.iter().fold(0.0f64, |a, b| a.max(*b));
     let rr = r.series.uplift_right.iter().fold(0.0f64, |a, b| a.max(*b));
     let switches = ev
@@ -104,82 +104,78 @@ fn uplift_is_reciprocal_under_the_fe_protocol() {
     );
 }
 
-/// The largest lift of each uplift episode (between the edge leaving the ground and landing),
-/// in order: (time of the peak, edge, peak uplift).
-fn uplift_peaks(s: &tankrock::probe::Series, threshold: f64) -> Vec<(f64, char, f64)> {
-    let mut out: Vec<(f64, char, f64)> = Vec::new();
-    let mut current: Option<(f64, char, f64)> = None;
-    for k in 0..s.len() {
-        let (l, r) = (s.uplift_left[k], s.uplift_right[k]);
-        let edge = if l > threshold {
-            Some('L')
-        } else if r > threshold {
-            Some('R')
-        } else {
-            None
-        };
-        match (edge, current) {
-            (Some(e), Some((_, ce, _))) if e == ce => {
-                let v = l.max(r);
-                if v > current.unwrap().2 {
-                    current = Some((s.t[k], e, v));
-                }
-            }
-            (e, c) => {
-                if let Some(c) = c {
-                    out.push(c);
-                }
-                current = e.map(|e| (s.t[k], e, l.max(r)));
-            }
-        }
-    }
-    out.extend(current);
-    out
+/// The largest lift of each uplift, from the event model: from an uplift of an edge to that
+/// edge's next landing (or the end), in order: (uplift time, edge, peak uplift in m).
+fn uplift_peaks(
+    s: &tankrock::probe::Series,
+    ev: &tankrock::events::Events,
+) -> Vec<(f64, char, f64)> {
+    use tankrock::probe::Edge;
+    ev.uplifts
+        .iter()
+        .map(|u| {
+            let end = ev
+                .landings
+                .iter()
+                .find(|l| l.edge == u.edge && l.t > u.t)
+                .map_or(f64::INFINITY, |l| l.t);
+            let lift = match u.edge {
+                Edge::Left => &s.uplift_left,
+                Edge::Right => &s.uplift_right,
+            };
+            let peak =
+                s.t.iter()
+                    .zip(lift)
+                    .filter(|(t, _)| **t >= u.t && **t <= end)
+                    .fold(0.0f64, |a, (_, y)| a.max(*y));
+            let c = if u.edge == Edge::Left { 'L' } else { 'R' };
+            (u.t, c, peak)
+        })
+        .collect()
 }
 
 /// The Rapier tank analogue against the direct integration of the same analogue under the FE
-/// protocol, episode by episode: the first three uplift peaks (before and through the first
-/// two landings, 0.26, 8.3 and 17.8 mm) agree within 1 %, on the same edges at the same times
-/// (within 5 ms).
+/// protocol, uplift by uplift over the whole run: the same uplifts (edges, start within 1 ms)
+/// and every peak uplift within 1 % (0.26 mm at the first, 17-20 mm later).
 ///
-/// Why 1 %, and why only three: both engines integrate the same equations between landings
-/// (measured 0.05 %), but this tank's landings are dead stops (Housner ratio -0.25) that the
-/// direct integrator applies as a rigid rule while Rapier resolves them through a soft contact
-/// over a few milliseconds, leaving about 5 % of the impact angular velocity (its effective
-/// restitution, reported by every run). From the third landing on, each new uplift starts from
-/// a state that differs by that much and later peaks scatter by up to 20 % around the direct
-/// integration's: that is the contact model's signature, which the de-amplification study
-/// measures, not an integration error.
+/// Why 1 % is honest: both engines integrate the same equations between landings (measured
+/// 0.05 %) and the landings follow the same impact law (the tank's are dead stops, Housner
+/// ratio -0.25); what is left is Rapier's soft contact (the resting penetration under the
+/// pivot load, ~1.5 um against 20 mm of uplift) and its first-order step. With Rapier's own
+/// solver resolving the landings the later peaks scattered by 20 % (its effective restitution
+/// of a few per cent), which this test would catch.
 #[test]
-fn rapier_tank_agrees_with_direct_integration_until_landings_differ() {
+fn rapier_tank_agrees_with_direct_integration_uplift_by_uplift() {
     let m = analogue(true);
     let ground = GroundMotion::fe_protocol(1.0);
     let s = SimSettings::default();
-    let r = sim::run(&m, &ground, &s, InitialState::default(), 3.0, |_| {}).unwrap();
+    let r = sim::run(&m, &ground, &s, InitialState::default(), 5.0, |_| {}).unwrap();
     let o = ode::simulate(
         &m,
         &ground,
         InitialState::default(),
-        3.0,
+        5.0,
         &OdeSettings {
             output_dt: s.dt,
             ..OdeSettings::default()
         },
     )
     .unwrap();
-    let pr = uplift_peaks(&r.series, s.uplift_threshold);
-    let po = uplift_peaks(&o.series, s.uplift_threshold);
-    assert!(pr.len() >= 3 && po.len() >= 3, "rapier {pr:?}, ode {po:?}");
-    for k in 0..3 {
-        let ((tr, er, ur), (to, eo, uo)) = (pr[k], po[k]);
+    let pr = uplift_peaks(&r.series, &r.events);
+    let po = uplift_peaks(&o.series, &o.events);
+    assert_eq!(pr.len(), po.len(), "uplifts: rapier {pr:?}, ode {po:?}");
+    assert!(pr.len() >= 10, "{pr:?}");
+    for (k, ((tr, er, ur), (to, eo, uo))) in pr.iter().zip(&po).enumerate() {
         eprintln!(
-            "uplift {}: rapier {er} {ur:.6} m at {tr:.4} s, ode {eo} {uo:.6} m at {to:.4} s",
-            k + 1
+            "uplift {}: rapier {er} {:.6} mm from {tr:.4} s, ode {eo} {:.6} mm from {to:.4} s",
+            k + 1,
+            ur * 1e3,
+            uo * 1e3
         );
         assert_eq!(er, eo, "uplift {}: edges differ", k + 1);
         assert!(
-            (tr - to).abs() < 5e-3,
-            "uplift {}: peak at {tr:.4} s vs {to:.4} s",
+            (tr - to).abs() < 1e-3,
+            "uplift {}: starts at {tr:.4} s vs {to:.4} s",
             k + 1
         );
         assert!(
@@ -192,10 +188,10 @@ fn rapier_tank_agrees_with_direct_integration_until_landings_differ() {
 
 /// Without the pivot load the analogue's base shear exceeds friction (mu = 1) times the weight it
 /// carries (only shell, bottom and rocking fluid weigh on it), so the Rapier tank slides
-/// instead of rocking, and the direct integration (whose pivot cannot slide or lift) reports
-/// the pivot in tension. This is why the pivot load is on by default.
+/// instead of rocking, and the direct integration (whose contacts stick) stops with a named
+/// error when the shear exceeds the friction. This is why the pivot load is on by default.
 #[test]
-fn without_pivot_load_the_tank_slides_and_the_pivot_goes_into_tension() {
+fn without_pivot_load_the_tank_slides() {
     let m = analogue(false);
     let ground = GroundMotion::fe_protocol(1.0);
     // A physical friction coefficient (the default 10 mirrors the FE model's no-slip constraint).
@@ -209,16 +205,20 @@ fn without_pivot_load_the_tank_slides_and_the_pivot_goes_into_tension() {
         &ground,
         InitialState::default(),
         5.0,
-        &OdeSettings::default(),
-    )
-    .unwrap();
-    eprintln!(
-        "no pivot load: slip {:.2} mm, ode tension events {}",
-        r.max_slip * 1e3,
-        o.events.tension.len()
+        &OdeSettings {
+            law: tankrock::impact::Law {
+                restitution: 0.0,
+                friction: 1.0,
+            },
+            ..OdeSettings::default()
+        },
     );
+    eprintln!("no pivot load: slip {:.2} mm, ode {o:?}", r.max_slip * 1e3);
     assert!(r.max_slip > 2e-3, "slip {:.4} m", r.max_slip);
-    assert!(!o.events.tension.is_empty());
+    assert!(
+        matches!(o, Err(ode::OdeError::Slides { .. })),
+        "the direct integration must report the slide"
+    );
     let with = sim::run(
         &analogue(true),
         &ground,

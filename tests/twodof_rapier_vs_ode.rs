@@ -86,7 +86,7 @@ fn ground_and_inertial_frames_agree() {
     let g = sim::run(&m, &ground, &s, InitialState::default(), 1.5, |_| {}).unwrap();
     s.frame = sim::Frame::Inertial;
     let i = sim::run(&m, &ground, &s, InitialState::default(), 1.5, |_| {}).unwrap();
-    let ev = tankrock::events::detect(&g.series, s.uplift_threshold);
+    let ev = &g.events;
     let end = ev.landings.first().map_or(1.5, |l| l.t);
     assert!(
         ev.onset.is_some(),

@@ -71,7 +71,7 @@ fn housner_theory_matches_the_reference_sequence() {
 /// Free rocking in Rapier: first impact within 0.05 %, settled ratio within 0.1 % of
 /// Housner's r at each of the first five impacts, pivot slip below 0.1 mm, no bounce.
 /// Tolerances: what stiff-contact peers (MuJoCo, PyBullet planar) reach, 0.01-0.05 %; Rapier
-/// at the defaults measures 0.035 % and 0.06 %.
+/// at the defaults measures 0.005 % and 0.0003 % with the impact law.
 #[test]
 fn housner_free_rocking_default_block() {
     let b = block(1.0, 4.0);
@@ -80,14 +80,10 @@ fn housner_free_rocking_default_block() {
     assert_checks(&h.checks);
 }
 
-/// The theory-based checks for another shape (the theory is computed, not tabulated): a
-/// stockier block 1.5 x 4.5 m released at 0.4 alpha (r = 0.85): impact time, settled ratios
-/// and slip at the same tolerances as the default block.
-///
-/// Not asserted here: "no bounce". At restitution 0 Rapier lets this block's landing edge
-/// bounce (two hops of a fraction of a millimetre, measured and printed below) while the
-/// ratios still meet Housner's to 0.1 %; the default block does not bounce. This is a
-/// property of Rapier's soft contact, recorded in tests/README.md, not hidden.
+/// The same checks for a stockier block 1.5 x 4.5 m released at 0.4 alpha (r = 0.85): impact
+/// time, settled ratios, slip and no bounce at the same tolerances as the default block. (With
+/// Rapier's own solver resolving the landings this block bounced twice; the impact law's
+/// landings do not, see tests/README.md.)
 #[test]
 fn housner_free_rocking_other_block() {
     let b = block(1.5, 4.5);
@@ -97,20 +93,14 @@ fn housner_free_rocking_other_block() {
         h.bounces,
         h.max_bounce_height * 1e3
     );
-    let theory_checks: Vec<Check> = h
-        .checks
-        .iter()
-        .filter(|c| !c.name.contains("bounces"))
-        .cloned()
-        .collect();
-    assert_eq!(theory_checks.len(), h.checks.len() - 1);
-    assert_checks(&theory_checks);
+    assert_checks(&h.checks);
 }
 
 /// Rocking onset under harmonic ground acceleration: no uplift at 0.5 g tan(alpha); peak
 /// rotation within 0.5 % of the rigid theory at 1.2 and 3 (the theory gives 0.01544 and
 /// 0.02558 rad for the default block); the bisected onset amplitude within 1 % of g b / h
-/// (the soft contact must unload before the rim rises by the 1 um criterion).
+/// (onset is an edge's contact force reaching zero; with one Coulomb constraint per contact
+/// point Rapier's warm-started friction unloaded the edge at 0.975 g b / h).
 #[test]
 fn rocking_onset_under_harmonic_ground_motion() {
     let b = block(1.0, 4.0);
@@ -134,24 +124,4 @@ fn energy_over_ten_elastic_landings() {
     eprintln!("energy drift {drift:.3e} over {n} landings");
     assert_eq!(n, 10, "ten landings seen");
     assert!(drift < 5e-3, "drift {drift:.3e} over {n} landings");
-}
-
-/// Flat drop: Rapier cannot meet the 2 % target for a box landing flat (it applies
-/// restitution once, to points that carried no impulse in the previous step: measured
-/// 0.10 / 0.12 / 0.26 / 0.40 for 0.3 / 0.5 / 0.7 / 0.9, see tests/README.md). What must hold is
-/// physics: the rebound never exceeds the set value (no energy gained) and grows with it.
-#[test]
-fn flat_drop_rebound_is_admissible_and_monotone() {
-    let s = SimSettings::default();
-    let mut last = -1.0;
-    for e in validate::RESTITUTIONS {
-        let r = validate::flat_drop(e, &s).unwrap();
-        eprintln!("flat drop: set {e}, effective {r:.4}");
-        assert!(r >= 0.0 && r <= e, "set {e}: effective {r}");
-        assert!(
-            r > last,
-            "effective restitution not increasing with the set value at {e}: {r} <= {last}"
-        );
-        last = r;
-    }
 }

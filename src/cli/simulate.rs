@@ -14,7 +14,7 @@ use tankrock::model::{self, Model};
 use tankrock::ode::LandingRule;
 use tankrock::report::Impulses;
 use tankrock::run::{self, Engine, Outcome, RunOptions};
-use tankrock::sim::{ContactGeometry, Frame};
+use tankrock::sim::{ContactGeometry, Frame, ImpactMode};
 
 /// Arguments shared by every command that runs a simulation.
 #[derive(Debug, Clone, clap::Args)]
@@ -91,11 +91,20 @@ pub struct EngineArgs {
     /// Without it the pivot goes into tension and the tank slides (see README).
     #[arg(long, value_enum, default_value_t = OnOff::On)]
     pub pivot_load: OnOff,
-    /// Restitution coefficient: set on the Rapier colliders; for --engine ode it selects the
-    /// restitution landing rule (theta'+ = -e theta'-) instead of Housner's. Default 0 (Rapier)
-    /// and Housner's rule (direct integration).
+    /// Coefficient of restitution of the landings, in [0, 1]: Newton's impact law at the rim
+    /// points takes it (both engines); with --impact solver it is set on Rapier's colliders.
+    /// Default 0.
     #[arg(long, value_name = "E")]
     pub restitution: Option<f64>,
+    /// Who resolves a landing in Rapier: the impact law at the instant of contact (law), or
+    /// Rapier's own solver with its collider restitution (solver, the first build).
+    #[arg(long, value_enum, default_value_t = ImpactArg::Law)]
+    pub impact: ImpactArg,
+    /// Landing rule of the direct integration: Newton's impact law at the rim points
+    /// (newton), angular momentum about the new edge (housner), or theta'+ = -e theta'- about
+    /// the old edge (rebound).
+    #[arg(long, value_enum, default_value_t = LandingArg::Newton)]
+    pub landing: LandingArg,
     /// Rapier time step, s (also the output interval of the direct integrator). Default 5e-5,
     /// chosen by `tankrock validate sweep`.
     #[arg(long, value_name = "S")]
@@ -148,6 +157,24 @@ pub enum EngineArg {
     Rapier,
     /// Direct integration (Dormand-Prince with event detection).
     Ode,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ImpactArg {
+    /// Newton's impact law applied at the instant of contact.
+    Law,
+    /// Rapier's solver and collider restitution.
+    Solver,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LandingArg {
+    /// Newton's impact law at the rim points.
+    Newton,
+    /// Angular momentum about the new edge (Housner).
+    Housner,
+    /// theta'+ = -e theta'- about the old edge.
+    Rebound,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -321,8 +348,16 @@ pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> 
             bail!("--restitution must be in [0, 1], got {r}");
         }
         o.sim.restitution = r;
-        o.landing = LandingRule::Restitution(r);
     }
+    o.sim.impact = match e.impact {
+        ImpactArg::Law => ImpactMode::Law,
+        ImpactArg::Solver => ImpactMode::Solver,
+    };
+    o.landing = match e.landing {
+        LandingArg::Newton => LandingRule::Newton,
+        LandingArg::Housner => LandingRule::Housner,
+        LandingArg::Rebound => LandingRule::Rebound,
+    };
     if let Some(dt) = e.dt {
         o.sim.dt = dt;
     }
@@ -495,10 +530,7 @@ pub fn settings_json(opts: &RunOptions, ground: &GroundMotion) -> serde_json::Va
     json!({
         "engine": opts.engine,
         "sim": opts.sim,
-        "landing_rule": match opts.landing {
-            LandingRule::Housner => json!("housner"),
-            LandingRule::Restitution(e) => json!({"restitution": e}),
-        },
+        "landing_rule": opts.landing,
         "uplift_width": opts.tank.uplift_width,
         "analogue": opts.tank.mode,
         "pivot_load": opts.tank.pivot_load,
@@ -521,16 +553,17 @@ fn json_summary(
         "rocked": out.rocked(),
         "message": if out.rocked() { serde_json::Value::Null } else { json!(no_uplift_message(opts, out)) },
         "onset": ev.onset.map(|o| json!({"t": o.t, "edge": o.edge, "pivot": o.pivot})),
+        "uplifts": ev.uplifts,
         "landings": ev.landings.iter().map(|l| json!({
             "t": l.t, "edge": l.edge, "omega_before": l.omega_before, "omega_after": l.omega_after,
-            "restitution": l.restitution(),
+            "omega_settled": l.omega_settled, "bounces": l.bounces, "restitution": l.restitution(),
         })).collect::<Vec<_>>(),
         "peaks": r.peaks.iter().map(|p| json!({
             "landing": p.landing, "t": p.t, "theta_ddot_filtered": p.theta_ddot_filtered,
             "s_ratio": p.s_ratio, "estimate": p.estimate, "estimate_model": p.estimate_model,
         })).collect::<Vec<_>>(),
         "hops": ev.hops,
-        "tension": ev.tension,
+        "overturned": ev.overturned,
         "max_uplift_left": r.max_uplift_left,
         "max_uplift_right": r.max_uplift_right,
         "max_theta_ddot_filtered": r.max_theta_ddot_filtered,
@@ -543,9 +576,9 @@ fn json_summary(
 }
 
 fn no_uplift_message(opts: &RunOptions, out: &Outcome) -> String {
+    let _ = opts;
     format!(
-        "no uplift: neither edge rose above {:.3} mm (largest lifts: left {:.4} mm, right {:.4} mm)",
-        opts.sim.uplift_threshold * 1e3,
+        "no uplift: neither edge's contact force reached zero (largest lifts: left {:.4} mm, right {:.4} mm)",
         out.report.max_uplift_left * 1e3,
         out.report.max_uplift_right * 1e3
     )
@@ -567,14 +600,28 @@ fn human_summary(
             let si = &opts.sim;
             let _ = writeln!(
                 w,
-                "engine: rapier3d-f64, dt {} s, {} substep(s), contact {} Hz zeta {}, {:?} base, friction {}, restitution {}, {:?} frame",
-                si.dt, si.substeps, si.contact_hz, si.contact_damping, si.geometry, si.friction, si.restitution, si.frame
+                "engine: rapier3d-f64, dt {} s, {} substep(s), contact {} Hz zeta {}, {:?} base, friction {}, restitution {}, landings by {}, {:?} frame",
+                si.dt, si.substeps, si.contact_hz, si.contact_damping, si.geometry, si.friction, si.restitution,
+                match si.impact {
+                    ImpactMode::Law => "the impact law",
+                    ImpactMode::Solver => "Rapier's solver",
+                },
+                si.frame
             );
         }
         Engine::Ode => {
             let rule = match opts.landing {
+                LandingRule::Newton => format!(
+                    "Newton's impact law (e = {}, mu = {})",
+                    opts.sim.restitution, opts.sim.friction
+                ),
                 LandingRule::Housner => "Housner (angular momentum about the new edge)".to_string(),
-                LandingRule::Restitution(e) => format!("restitution e = {e}"),
+                LandingRule::Rebound => {
+                    format!(
+                        "rebound theta'+ = -e theta'- (e = {})",
+                        opts.sim.restitution
+                    )
+                }
             };
             let _ = writeln!(w, "engine: direct integration (Dormand-Prince 5(4), events), landing rule {rule}, output every {} s", opts.sim.dt);
         }
@@ -666,12 +713,12 @@ fn human_summary(
             ev.hops[0].height * 1e3
         );
     }
-    if !ev.tension.is_empty() {
+    if let Some(o) = ev.overturned {
         let _ = writeln!(
             w,
-            "pivot in tension (direct integration keeps it down) {} time(s), first at {:.4} s",
-            ev.tension.len(),
-            ev.tension[0]
+            "OVERTURNED at t = {:.4} s over the {} edge: the centre of gravity passed over the pivot; the run stopped there",
+            o.t,
+            o.edge.name()
         );
     }
     if let Some(sl) = out.max_slip {

@@ -9,6 +9,7 @@ use tankrock::excitation::GroundMotion;
 use tankrock::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
 use tankrock::model::{self, BlockModel, Model};
 use tankrock::sim::SimSettings;
+use tankrock::validate::landings::{self, GridRow};
 use tankrock::validate::{self, Check};
 
 use super::EXIT_CHECK_FAILED;
@@ -103,13 +104,28 @@ pub enum Which {
         #[arg(long)]
         json: bool,
     },
-    /// Flat drop rebound for e = 0.3, 0.5, 0.7, 0.9 and the effective angular restitution of
-    /// rocking landings (block and tank).
-    Restitution {
-        /// Directory holding lng-51m.toml.
+    /// The landing grid: Newton's impact law against Rapier's landings of uniform blocks over
+    /// alpha 0.1-1.2 rad and e 0-0.9, the flat drop, the 2DOF model and the tank analogue
+    /// against the direct integration.
+    Landings {
+        /// Directory holding lng-51m.toml and twodof.toml.
         #[arg(long, value_name = "DIR", default_value = "models")]
         models: PathBuf,
-        /// One JSON object.
+        /// Aspect angles alpha of the blocks, rad (list).
+        #[arg(
+            long,
+            value_name = "RAD,...",
+            default_value = "0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0,1.1,1.2"
+        )]
+        alphas: String,
+        /// Restitution coefficients (list).
+        #[arg(long, value_name = "E,...", default_value = "0,0.3,0.5,0.7,0.9")]
+        restitutions: String,
+        /// Also measure Rapier's own solver (--impact solver) beside each block and flat-drop
+        /// row (not checked: the column shows what the impact law replaces).
+        #[arg(long)]
+        solver: bool,
+        /// One JSON object: {"rows": [{"check": {...}, "solver"}]}.
         #[arg(long)]
         json: bool,
     },
@@ -210,60 +226,66 @@ fn onset_checks(
     Ok((o.checks, extra))
 }
 
-/// The measured map from set to effective restitution. Rapier applies restitution once per
-/// step to contact points that carried no impulse before: a flat box rebounds well below the
-/// set value (the 2 % target is out of Rapier's reach at these settings: see tests/README.md),
-/// so the map itself is the result, and the de-amplification study reports the effective
-/// value of every run. The check that can honestly pass or fail is physical admissibility: a
-/// rebound may lose energy but never gain it (0 <= effective <= set).
-fn restitution_checks(
+/// The landing grid (see `tankrock::validate::landings`).
+fn landing_rows(
     models: &std::path::Path,
+    alphas: &[f64],
+    restitutions: &[f64],
+    solver: bool,
     s: &SimSettings,
-) -> Result<(Vec<Check>, serde_json::Value)> {
-    let mut checks = Vec::new();
-    let mut drops = Vec::new();
-    for e in validate::RESTITUTIONS {
-        let r = validate::flat_drop(e, s)?;
-        drops.push(json!({"set": e, "effective": r}));
-        // Error = (e - r) / e, the relative loss; admissible in [0, 1] (0 <= r <= e).
-        let loss = (e - r) / e;
-        checks.push(Check {
-            name: format!("flat drop e = {e}: effective restitution in [0, e]"),
-            measured: r,
-            expected: e,
-            error: loss,
-            tolerance: 1.0,
-            pass: (0.0..=1.0).contains(&loss),
-        });
+) -> Result<Vec<GridRow>> {
+    let err = |e: Box<dyn std::error::Error + Send + Sync>| anyhow::anyhow!("{e}");
+    let mut rows = landings::block_rows(alphas, restitutions, s, solver)?;
+    rows.extend(landings::flat_drop_rows(restitutions, s, solver)?);
+    let (_, m2) = twodof(models)?;
+    for a in [3.0, 1.0] {
+        let g = GroundMotion::harmonic(a, 0.4, 0.0, 2.0);
+        let agr = landings::agreement(&m2, &g, 2.0, 0.0, |_| (0.0, 2.0), s).map_err(err)?;
+        rows.extend(landings::twodof_rows(
+            &format!("2DOF {a} m/s^2 sine 0.4 s"),
+            &agr,
+        ));
     }
-    let b = default_block();
-    let block = Mechanism::block(&b);
-    let still = GroundMotion::Pulse {
-        amplitude: 0.0,
-        start: 0.0,
-        duration: 0.0,
-    };
     let tank = paper_tank(models)?;
-    let mut rocking = Vec::new();
-    for e in [0.0, 0.3, 0.5, 0.7, 0.9] {
-        let init = InitialState {
-            theta: -0.5 * b.alpha(),
-            ..InitialState::default()
+    for e in [0.0, 0.3, 0.7] {
+        let g = GroundMotion::fe_protocol(1.0);
+        let window = |ev: &tankrock::events::Events| {
+            let t0 = ev.onset.map_or(0.0, |o| o.t);
+            (t0, t0 + 2.0)
         };
-        let (eb, nb) = validate::rocking_restitution(&block, &still, init, 1.5, e, s)?;
-        let (et, nt) = validate::rocking_restitution(
-            &tank,
-            &GroundMotion::fe_protocol(1.0),
-            InitialState::default(),
-            5.0,
-            e,
-            s,
-        )?;
-        rocking.push(
-            json!({"set": e, "block": eb, "block_landings": nb, "tank": et, "tank_landings": nt}),
+        let agr = landings::agreement(&tank, &g, 5.0, e, window, s).map_err(err)?;
+        rows.extend(landings::tank_rows(&format!("tank FE e {e}"), &agr));
+    }
+    Ok(rows)
+}
+
+fn print_grid(rows: &[GridRow]) {
+    let any_solver = rows.iter().any(|r| r.solver.is_some());
+    println!(
+        "{:<66} {:>11} {:>11} {:>9} {:>9} {:>5}{}",
+        "landing",
+        "measured",
+        "law",
+        "error",
+        "tolerance",
+        "pass",
+        if any_solver { "  Rapier solver" } else { "" }
+    );
+    for r in rows {
+        let c = &r.check;
+        println!(
+            "{:<66} {:>11.5} {:>11.5} {:>9.2e} {:>9.1e} {:>5}{}",
+            c.name,
+            c.measured,
+            c.expected,
+            c.error,
+            c.tolerance,
+            if c.pass { "ok" } else { "FAIL" },
+            r.solver.map_or(String::new(), |v| format!("  {v:>13.5}"))
         );
     }
-    Ok((checks, json!({"flat_drop": drops, "rocking": rocking})))
+    let failed = rows.iter().filter(|r| !r.check.pass).count();
+    println!("{} passed, {} failed", rows.len() - failed, failed);
 }
 
 fn energy_checks(b: &BlockModel, s: &SimSettings) -> Result<(Vec<Check>, serde_json::Value)> {
@@ -511,9 +533,32 @@ pub fn run(args: Args) -> Result<u8> {
             let (c, e) = onset_checks(&block.block()?, period, duration, &s)?;
             (c, e, json)
         }
-        Which::Restitution { models, json } => {
-            let (c, e) = restitution_checks(&models, &s)?;
-            (c, e, json)
+        Which::Landings {
+            models,
+            alphas,
+            restitutions,
+            solver,
+            json,
+        } => {
+            let alphas = super::args::parse_list("--alphas", &alphas)?;
+            let es = super::args::parse_list("--restitutions", &restitutions)?;
+            if let Some(a) = alphas.iter().find(|a| !(**a > 0.0 && **a < 1.5)) {
+                anyhow::bail!("--alphas: {a} is not an aspect angle in (0, 1.5) rad");
+            }
+            if let Some(e) = es.iter().find(|e| !(0.0..=1.0).contains(*e)) {
+                anyhow::bail!("--restitutions: {e} is not in [0, 1]");
+            }
+            let rows = landing_rows(&models, &alphas, &es, solver, &s)?;
+            if json {
+                println!("{}", json!({"rows": rows, "settings": s}));
+            } else {
+                print_grid(&rows);
+            }
+            return Ok(if rows.iter().all(|r| r.check.pass) {
+                0
+            } else {
+                EXIT_CHECK_FAILED
+            });
         }
         Which::Energy { block, json } => {
             let (c, e) = energy_checks(&block.block()?, &s)?;
@@ -530,12 +575,18 @@ pub fn run(args: Args) -> Result<u8> {
             all.extend(c);
             let (c, _) = onset_checks(&b, 0.4, 4.0, &s)?;
             all.extend(c);
-            let (c, r) = restitution_checks(&models, &s)?;
-            all.extend(c);
+            let rows = landing_rows(
+                &models,
+                &landings::GRID_ALPHAS,
+                &landings::GRID_RESTITUTIONS,
+                false,
+                &s,
+            )?;
+            all.extend(rows.into_iter().map(|r| r.check));
             let (c, _) = energy_checks(&b, &s)?;
             all.extend(c);
             all.extend(core_checks(&models, &s)?);
-            (all, r, json)
+            (all, json!({}), json)
         }
     };
     if json_out {
@@ -545,28 +596,6 @@ pub fn run(args: Args) -> Result<u8> {
         );
     } else {
         print_table(&checks);
-        if let Some(map) = extra.get("rocking") {
-            println!("\nrestitution map (set -> effective), flat drop and rocking landings:");
-            if let Some(d) = extra.get("flat_drop").and_then(|d| d.as_array()) {
-                for x in d {
-                    println!(
-                        "  flat drop  set {:>4}  effective {:.4}",
-                        x["set"],
-                        x["effective"].as_f64().unwrap_or(f64::NAN)
-                    );
-                }
-            }
-            for x in map.as_array().into_iter().flatten() {
-                println!(
-                    "  rocking    set {:>4}  block {:>8.4} ({} landings)  tank {:>8.4} ({} landings)",
-                    x["set"],
-                    x["block"].as_f64().unwrap_or(f64::NAN),
-                    x["block_landings"],
-                    x["tank"].as_f64().unwrap_or(f64::NAN),
-                    x["tank_landings"]
-                );
-            }
-        }
     }
     Ok(if checks.iter().all(|c| c.pass) {
         0

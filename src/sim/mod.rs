@@ -23,23 +23,33 @@
 //! - The pivot load (tank analogue option): a vertical force at the lower rim point (at the
 //!   edge the body tips towards when flat).
 //!
-//! # Probes
+//! - Landings ([`ImpactMode::Law`], the default): an impact stage ([`landing`]) applies
+//!   Newton's impact law at the instant a lifted rim point reaches the ground; with
+//!   [`ImpactMode::Solver`] Rapier's own solver and collider restitution do it.
+//!
+//! # Probes and events
 //! Every step: rotation (from the body's quaternion), angular velocity, angular acceleration
-//! (the angular velocity differenced over the step: landing impulses included), uplift of the
-//! two rim points of the excitation plane, the spring displacement and the oscillator's
-//! absolute acceleration, and the contact force (normal and Coulomb friction impulses of the
-//! solver's manifolds divided by `dt`). Events are found from these series by
-//! [`crate::events::detect`].
+//! (the angular velocity differenced over the step: landing impulses included), height of the
+//! two rim points of the excitation plane above the foundation, the spring displacement and
+//! the oscillator's absolute acceleration, the contact force (normal and Coulomb friction
+//! impulses of the solver's manifolds divided by the step) and each edge's normal force. An
+//! edge touches the ground when its contact points carried a normal impulse; these contact
+//! states, the impact stage's impacts and overturning go to the shared [`EventLog`].
 
+mod contact;
+mod landing;
 mod settings;
 
-pub use settings::{ContactGeometry, Frame, SimSettings};
+pub use settings::{ContactGeometry, Frame, ImpactMode, SimSettings};
 
 use rapier3d_f64::prelude::*;
 
+use crate::events::{self, EventLog, Events};
 use crate::excitation::GroundMotion;
 use crate::mechanism::{InitialState, Mechanism, OscillatorMode};
-use crate::probe::{Series, Support};
+use crate::planar;
+use crate::probe::{Edge, Sample, Series, Support};
+use contact::ContactReading;
 
 /// An error of the Rapier simulation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -74,38 +84,29 @@ pub struct Scene {
     steps: u64,
     prev_omega: f64,
     prev_osc_vx: f64,
-    last_support: Support,
+    /// Linear momentum of the moving bodies (body and oscillator) at the start of the step,
+    /// horizontal, N s (for the base shear).
+    prev_momentum_x: f64,
     foundation_rest_x: f64,
     last_slip: f64,
-}
-
-/// One probe sample (see [`Series`] for the meaning of each field).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample {
-    /// Time at the end of the step, s.
-    pub t: f64,
-    /// Ground acceleration applied during the step, m/s^2.
-    pub ground_accel: f64,
-    /// Rotation, rad.
-    pub theta: f64,
-    /// Angular velocity, rad/s.
-    pub omega: f64,
-    /// Angular acceleration over the step, rad/s^2.
-    pub theta_ddot: f64,
-    /// Lift of the left rim point, m.
-    pub uplift_left: f64,
-    /// Lift of the right rim point, m.
-    pub uplift_right: f64,
-    /// Spring displacement, m.
-    pub bulging_disp: f64,
-    /// Absolute horizontal acceleration of the oscillator, m/s^2.
-    pub bulging_abs_accel: f64,
-    /// Horizontal contact force on the body, N.
-    pub base_shear: f64,
-    /// Vertical contact force on the body, N.
-    pub reaction: f64,
-    /// Horizontal slip of the body's base centre, m (relative to the foundation).
-    pub slip: f64,
+    /// The body is kept at rest on both edges until this time, s (the end of a rebound
+    /// sequence the impact law replaced by its limit).
+    hold_until: f64,
+    /// Length of the last world step, s (for warm starting).
+    last_world_dt: f64,
+    /// Which rim points are on the ground (left, right): see [`Scene::update_contact`].
+    touching: [bool; 2],
+    /// Normal force of each edge over the last two steps (older, newer), N.
+    force_history: [[f64; 2]; 2],
+    /// Time each edge's contact force reached zero while it was still on the ground, s.
+    unloaded_at: [Option<f64>; 2],
+    /// The edges that left the ground in the last step, with the time their force reached
+    /// zero (s).
+    lifted_at: [Option<f64>; 2],
+    /// The contact over the last step.
+    contact: ContactReading,
+    /// The impact the stage resolved in the last step, if any.
+    resolved: Option<landing::Resolved>,
 }
 
 impl Scene {
@@ -129,7 +130,12 @@ impl Scene {
         ip.static_contact_softness = soft;
         ip.normalized_prediction_distance = settings.prediction_distance;
         ip.contact_recycling = false;
-        ip.friction_model = FrictionModel::Coulomb;
+        // One friction constraint per manifold (at the contact centroid), like the impact law's
+        // single tangential row: with one Coulomb constraint per point the warm-started solver
+        // builds up self-equilibrated friction between the two edges, which the lightly loaded
+        // edge drops at once as its load vanishes, lifting it 2.5 % below g b / h
+        // (measured: `validate onset` bisected 0.975 g b/h with Coulomb, 1.0001 with this).
+        ip.friction_model = FrictionModel::Simplified;
         ip.length_unit = 1.0;
 
         let b = mech.half_width;
@@ -145,7 +151,10 @@ impl Scene {
         let foundation_collider = world.insert_collider(
             ColliderBuilder::cuboid(extent, 1.0, extent)
                 .friction(settings.friction)
-                .restitution(settings.restitution)
+                .restitution(match settings.impact {
+                    ImpactMode::Law => 0.0,
+                    ImpactMode::Solver => settings.restitution,
+                })
                 .friction_combine_rule(CoefficientCombineRule::Max)
                 .restitution_combine_rule(CoefficientCombineRule::Max),
             Some(foundation),
@@ -185,10 +194,17 @@ impl Scene {
                 .angvel(Vector::new(0.0, 0.0, init.omega))
                 .can_sleep(false),
         );
+        // With the impact law the colliders have no restitution of their own: the law is
+        // the landing's restitution.
+        let restitution = match settings.impact {
+            ImpactMode::Law => 0.0,
+            ImpactMode::Solver => settings.restitution,
+        };
         let collider = base_collider(mech, settings)?
+            .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
             .density(0.0)
             .friction(settings.friction)
-            .restitution(settings.restitution)
+            .restitution(restitution)
             .friction_combine_rule(CoefficientCombineRule::Max)
             .restitution_combine_rule(CoefficientCombineRule::Max);
         let body_collider = world.insert_collider(collider, Some(body));
@@ -271,17 +287,26 @@ impl Scene {
             steps: 0,
             prev_omega: init.omega,
             prev_osc_vx: 0.0,
+            prev_momentum_x: 0.0,
             foundation_rest_x: 0.0,
             last_slip: 0.0,
-            last_support: if init.theta > 0.0 {
-                Support::Left
+            touching: if init.theta > 0.0 {
+                [true, false]
             } else if init.theta < 0.0 {
-                Support::Right
+                [false, true]
             } else {
-                Support::Flat
+                [true, true]
             },
+            hold_until: 0.0,
+            last_world_dt: settings.dt,
+            force_history: [[0.0; 2]; 2],
+            unloaded_at: [None, None],
+            lifted_at: [None, None],
+            contact: ContactReading::default(),
+            resolved: None,
         };
         scene.prev_osc_vx = scene.osc_vx();
+        scene.prev_momentum_x = scene.momentum_x();
         Ok(scene)
     }
 
@@ -320,6 +345,13 @@ impl Scene {
     /// Current simulated time, s.
     pub fn time(&self) -> f64 {
         self.t
+    }
+
+    /// Horizontal linear momentum of the body and the oscillator, N s.
+    fn momentum_x(&self) -> f64 {
+        let body = self.mech.body_mass * self.world.bodies[self.body].linvel().x;
+        let osc = self.mech.oscillator.map_or(0.0, |o| o.mass * self.osc_vx());
+        body + osc
     }
 
     fn osc_vx(&self) -> f64 {
@@ -364,11 +396,166 @@ impl Scene {
     }
 
     /// Advances one step and returns the probes at its end.
+    ///
+    /// The forces of the step are set at its start (Rapier's step is symplectic Euler: kick
+    /// with the forces at the start of the step, then drift, which makes the positions
+    /// second-order accurate); with [`ImpactMode::Law`] a landing within the step splits it
+    /// at the contact ([`landing`]).
     pub fn step(&mut self) -> Result<Sample, SimError> {
         let dt = self.settings.dt;
-        // Rapier's step is symplectic Euler (kick with the forces at the start of the step,
-        // then drift): time-dependent forces are evaluated at the start of the step, which
-        // makes the positions second-order accurate (leapfrog).
+        let spring = self.spring_state();
+        self.apply_forces(spring);
+        self.resolved = None;
+        let held = self.t < self.hold_until;
+        if held {
+            self.hold_at_rest();
+        }
+        let due = match self.settings.impact {
+            ImpactMode::Law if !held => self.landing_due(self.touching, dt),
+            _ => None,
+        };
+        // Lifted edges stay out of the solver until the stage lands them.
+        let lifted = match self.settings.impact {
+            ImpactMode::Law => self.touching.map(|t| !t),
+            ImpactMode::Solver => [false, false],
+        };
+        let last = match due {
+            Some(d) => {
+                if d.tau > 1e-12 * dt {
+                    self.world_step(d.tau, lifted);
+                }
+                self.resolved = Some(self.resolve(d, self.touching));
+                let rest = dt - d.tau;
+                // The landed edges stay out of the solver for the rest of the step: the law
+                // has resolved the impact, the contact is to add nothing to it (measured: a
+                // rebounding corner left in lost 7 % of its speed to the solver in that step).
+                if rest > 1e-12 * dt {
+                    self.world_step(rest, lifted);
+                }
+                rest.max(1e-12 * dt)
+            }
+            None => {
+                self.world_step(dt, lifted);
+                dt
+            }
+        };
+        self.steps += 1;
+        self.t = self.steps as f64 * dt;
+        self.contact = contact::read(
+            &self.world.narrow_phase,
+            self.body_collider,
+            self.foundation_collider,
+            last,
+        );
+        self.update_contact(dt, last);
+        if held {
+            self.touching = [true, true];
+            self.lifted_at = [None, None];
+            self.unloaded_at = [None, None];
+        }
+        let sample = self.probe(dt, last);
+        self.check(&sample)?;
+        Ok(sample)
+    }
+
+    /// The impact the stage resolved in the last step: the time from the step's start to the
+    /// contact (s), the landing points (left, right), and the angular velocity at the contact
+    /// before and after the impact (rad/s). The one after is measured: the body's angular
+    /// velocity at the end of the step, brought back to the contact with the angular
+    /// acceleration after the impact (and from symplectic Euler's mean over the step to the
+    /// end of it).
+    pub fn last_impact(&self) -> Option<(f64, [bool; 2], f64, f64)> {
+        let dt = self.settings.dt;
+        self.resolved.map(|r| {
+            let w_end = self.world.bodies[self.body].angvel().z;
+            let after = w_end + r.theta_ddot_after * (r.tau - 0.5 * dt);
+            (r.tau, r.landing, r.omega_before, after)
+        })
+    }
+
+    /// Which rim points are on the ground after the last step (left, right).
+    pub fn touching(&self) -> [bool; 2] {
+        self.touching
+    }
+
+    /// The edges that left the ground in the last step, each with the time its contact force
+    /// reached zero (s).
+    pub fn lifted_at(&self) -> [Option<f64>; 2] {
+        self.lifted_at
+    }
+
+    /// Which edges are on the ground after a step of length `dt` whose last world step lasted
+    /// `last`: an edge whose contact points carried a normal impulse is on the ground; an edge
+    /// that the stage landed in the step has touched it; an edge leaves the ground once its
+    /// contact force is zero *and* its rim point is above the foundation (a soft contact
+    /// unloads a point a little before it rises: under no load at all, e.g. at the start of a
+    /// gravity ramp, nothing has left the ground). The time it left is the time its force
+    /// reached zero, interpolated on the last two steps' forces (and not before an impact in
+    /// the step, which is what unloads it).
+    fn update_contact(&mut self, dt: f64, last: f64) {
+        let t = self.t;
+        let t_impact = self.resolved.map(|r| t - dt + r.tau);
+        let heights = self.rim_motion().map(|(y, _)| y);
+        let force = [
+            self.contact.normal_left / last,
+            self.contact.normal_right / last,
+        ];
+        self.lifted_at = [None, None];
+        for i in 0..2 {
+            let [older, newer] = self.force_history[i];
+            let landed = self.resolved.is_some_and(|r| r.landing[i]);
+            if force[i] > 0.0 {
+                self.touching[i] = true;
+                self.unloaded_at[i] = None;
+            } else if self.touching[i] || landed {
+                self.touching[i] = true;
+                let unloaded = *self.unloaded_at[i].get_or_insert_with(|| {
+                    // Where the falling force reached zero, between the last loaded step's
+                    // end and this step's end.
+                    let slope = (newer - older) / dt;
+                    let t0 = if slope < 0.0 && newer > 0.0 {
+                        (t - dt) + newer / -slope
+                    } else {
+                        t - dt
+                    };
+                    let t0 = t0.clamp(t - dt, t);
+                    t_impact.map_or(t0, |ti| t0.max(ti))
+                });
+                if heights[i] > 0.0 {
+                    self.touching[i] = false;
+                    self.lifted_at[i] = Some(unloaded);
+                    self.unloaded_at[i] = None;
+                }
+            }
+            self.force_history[i] = [newer, force[i]];
+        }
+    }
+
+    /// Advances the world by `dt` (s) with the forces already set, keeping the contacts of the
+    /// `lifted` edges (left, right) from the solver.
+    fn world_step(&mut self, dt: f64, lifted: [bool; 2]) {
+        self.world.integration_parameters.dt = dt;
+        // Warm starting re-applies last step's impulses: scale them to this step's length
+        // (a step split at a landing is two short steps).
+        self.world.integration_parameters.warmstart_coefficient = dt / self.last_world_dt;
+        self.last_world_dt = dt;
+        if lifted.iter().any(|&l| l) {
+            let hooks = landing::LiftedEdges {
+                body_collider: self.body_collider,
+                body: self.body,
+                lifted,
+            };
+            self.world.step_with_events(&hooks, &());
+        } else {
+            self.world.step();
+        }
+        self.world.integration_parameters.dt = self.settings.dt;
+    }
+
+    /// Sets gravity, the ground's pseudo-forces, the pivot load and the spring force for the
+    /// step that starts now.
+    fn apply_forces(&mut self, spring: Option<(f64, f64)>) {
+        let dt = self.settings.dt;
         let z = self.ground.accel(self.t);
         let gs = self.ground.gravity_scale(self.t);
         self.world.gravity = Vector::new(0.0, -self.mech.g * gs, 0.0);
@@ -377,8 +564,8 @@ impl Scene {
             let v = self.ground.velocity(self.t + dt);
             self.world.bodies[self.foundation].set_linvel(Vector::new(v, 0.0, 0.0), true);
         }
-        let spring = self.spring_state();
         let (rim_l, rim_r) = self.rim_points();
+        let load_at = self.pivot_load_point(spring, z, rim_l, rim_r);
         let mech = &self.mech;
         {
             let body = &mut self.world.bodies[self.body];
@@ -391,37 +578,11 @@ impl Scene {
                 body.add_force_at_point(Vector::new(-mech.excited_mass * z, 0.0, 0.0), p, false);
             }
             if mech.pivot_load > 0.0 {
-                let at = match self.last_support {
-                    Support::Left => rim_l,
-                    Support::Right => rim_r,
-                    Support::Airborne => {
-                        if rim_l.y <= rim_r.y {
-                            rim_l
-                        } else {
-                            rim_r
-                        }
-                    }
-                    Support::Flat => {
-                        // The edge the body tips towards: the sign of the overturning moment
-                        // of the spring and the pseudo-forces about the base (counter-clockwise
-                        // positive tips it onto the left edge). Never the lower rim point: the
-                        // load would sink that edge and pin itself there.
-                        let f_spring = spring.map_or(0.0, |(x, v)| {
-                            let o = mech.oscillator.unwrap();
-                            o.stiffness() * x + o.damping() * v
-                        });
-                        let h1 = mech.oscillator.map_or(0.0, |o| o.height);
-                        let pseudo = if ground_frame { z } else { 0.0 };
-                        let tip =
-                            -(h1 * f_spring) + mech.excited_mass * mech.excited_cg_height * pseudo;
-                        if tip >= 0.0 {
-                            rim_l
-                        } else {
-                            rim_r
-                        }
-                    }
-                };
-                body.add_force_at_point(Vector::new(0.0, -mech.pivot_load * gs, 0.0), at, false);
+                body.add_force_at_point(
+                    Vector::new(0.0, -mech.pivot_load * gs, 0.0),
+                    load_at,
+                    false,
+                );
             }
         }
         if let (Some(o), Some(h), Some((x1, v1))) = (mech.oscillator, self.osc, spring) {
@@ -444,12 +605,57 @@ impl Scene {
             }
             self.world.bodies[self.body].add_force_at_point(dir * f, at, false);
         }
+    }
 
-        self.world.step();
-        self.steps += 1;
-        self.t = self.steps as f64 * dt;
+    /// Where the pivot load acts: at the edge on the ground; when flat, at the edge the body
+    /// tips towards (the sign of the overturning moment of the spring and the pseudo-forces
+    /// about the base; counter-clockwise positive tips it onto the left edge), never the lower
+    /// rim point (the load would sink that edge and pin itself there); in the air, at the lower
+    /// rim point.
+    fn pivot_load_point(
+        &self,
+        spring: Option<(f64, f64)>,
+        z: f64,
+        rim_l: Vector,
+        rim_r: Vector,
+    ) -> Vector {
+        let mech = &self.mech;
+        match Support::from_touching(self.touching) {
+            Support::Left => rim_l,
+            Support::Right => rim_r,
+            Support::Airborne => {
+                if rim_l.y <= rim_r.y {
+                    rim_l
+                } else {
+                    rim_r
+                }
+            }
+            Support::Flat => {
+                let f_spring = match (mech.oscillator, spring) {
+                    (Some(o), Some((x, v))) => o.stiffness() * x + o.damping() * v,
+                    _ => 0.0,
+                };
+                let h1 = mech.oscillator.map_or(0.0, |o| o.height);
+                let pseudo = if self.settings.frame == Frame::Ground {
+                    z
+                } else {
+                    0.0
+                };
+                let tip = -(h1 * f_spring) + mech.excited_mass * mech.excited_cg_height * pseudo;
+                if tip >= 0.0 {
+                    rim_l
+                } else {
+                    rim_r
+                }
+            }
+        }
+    }
+
+    /// The probes at the end of a step of length `dt` whose last world step lasted `last`.
+    fn probe(&mut self, dt: f64, last: f64) -> Sample {
         let t = self.t;
-
+        let z = self.ground.accel(t - dt);
+        let ground_frame = self.settings.frame == Frame::Ground;
         let body = &self.world.bodies[self.body];
         let q = body.rotation();
         let theta = 2.0 * q.z.atan2(q.w);
@@ -463,21 +669,26 @@ impl Scene {
         let osc_acc = (osc_vx - self.prev_osc_vx) / dt + if ground_frame { z } else { 0.0 };
         self.prev_osc_vx = osc_vx;
         let (x1, _) = self.spring_state().unwrap_or((0.0, 0.0));
-        let (fx, fy) = self.contact_force();
+        let c = self.contact;
+        // Base shear from the momentum balance of the moving bodies over the step (the
+        // friction impulse of Rapier's one-per-manifold friction is not reported): the change
+        // of horizontal momentum less the pseudo-forces of the excited parts.
+        let momentum = self.momentum_x();
+        let excited = self.mech.excited_mass + self.mech.oscillator.map_or(0.0, |o| o.mass);
+        let pseudo = if ground_frame { -excited * z } else { 0.0 };
+        let shear = (momentum - self.prev_momentum_x) / dt - pseudo;
+        self.prev_momentum_x = momentum;
         let b = self.mech.half_width;
         let dx = self.foundation_x() - self.foundation_rest_x;
-        let thr = self.settings.uplift_threshold;
         // Slip: horizontal displacement of the edge(s) on the ground relative to the foundation.
-        let slip = match (uplift_left > thr, uplift_right > thr) {
-            (false, false) => 0.5 * (rim_l.x + rim_r.x) - dx,
-            (false, true) => rim_l.x + b - dx,
-            (true, false) => rim_r.x - b - dx,
-            (true, true) => self.last_slip,
+        let slip = match self.touching {
+            [true, true] => 0.5 * (rim_l.x + rim_r.x) - dx,
+            [true, false] => rim_l.x + b - dx,
+            [false, true] => rim_r.x - b - dx,
+            [false, false] => self.last_slip,
         };
         self.last_slip = slip;
-
-        self.last_support = Support::from_uplift(uplift_left, uplift_right, thr);
-        let sample = Sample {
+        Sample {
             t,
             ground_accel: z,
             theta,
@@ -487,76 +698,65 @@ impl Scene {
             uplift_right,
             bulging_disp: x1,
             bulging_abs_accel: osc_acc,
-            base_shear: fx,
-            reaction: fy,
+            base_shear: shear,
+            reaction: c.force_y,
+            contact_left: c.normal_left / last,
+            contact_right: c.normal_right / last,
+            support: Support::from_touching(self.touching),
             slip,
-        };
-        let scale = 10.0 * (self.mech.half_width + self.mech.body_height);
-        if ![
-            theta,
-            omega,
-            theta_ddot,
-            uplift_left,
-            uplift_right,
-            x1,
-            osc_acc,
-            fx,
-            fy,
+        }
+    }
+
+    /// A blow-up: a probe that is not finite, or a body that left the foundation.
+    fn check(&self, x: &Sample) -> Result<(), SimError> {
+        let t = x.t;
+        let finite = [
+            x.theta,
+            x.omega,
+            x.theta_ddot,
+            x.uplift_left,
+            x.uplift_right,
+            x.bulging_disp,
+            x.bulging_abs_accel,
+            x.base_shear,
+            x.reaction,
         ]
         .iter()
-        .all(|v| v.is_finite())
-        {
+        .all(|v| v.is_finite());
+        if !finite {
             return Err(SimError::BlowUp {
                 t,
                 what: "a probe is NaN or infinite".into(),
             });
         }
-        if uplift_left.abs().max(uplift_right.abs()) > scale {
+        let scale = 10.0 * (self.mech.half_width + self.mech.body_height);
+        if x.uplift_left.abs().max(x.uplift_right.abs()) > scale {
             return Err(SimError::BlowUp {
                 t,
-                what: format!("the body left the foundation (uplift {uplift_left:.3} m / {uplift_right:.3} m)"),
+                what: format!(
+                    "the body left the foundation (uplift {:.3} m / {:.3} m)",
+                    x.uplift_left, x.uplift_right
+                ),
             });
         }
-        Ok(sample)
+        Ok(())
     }
 
-    /// The contact force of the foundation on the body over the last step, (horizontal,
-    /// vertical), N: normal impulses along the manifold normal plus the Coulomb friction
-    /// impulses in world space, divided by `dt`.
-    fn contact_force(&self) -> (f64, f64) {
-        let Some(pair) = self
-            .world
-            .narrow_phase
-            .contact_pair(self.body_collider, self.foundation_collider)
-        else {
-            return (0.0, 0.0);
-        };
-        // Impulses are reported as applied to the pair's first collider.
-        let sign = if pair.collider1 == self.body_collider {
-            1.0
-        } else {
-            -1.0
-        };
-        let mut f = Vector::ZERO;
-        for m in pair.solver_manifolds() {
-            let n = m.data.normal;
-            for p in &m.points {
-                let d = &p.data;
-                // Total friction impulse of the step, in the direction of the last substep's
-                // world-space friction impulse.
-                let total = d.tangent_impulse.norm();
-                let w = d.warmstart_tangent_world;
-                let wn = w.length();
-                let tangent = if wn > 0.0 {
-                    w * (total / wn)
-                } else {
-                    Vector::ZERO
-                };
-                f += -n * d.impulse + tangent;
-            }
+    /// Has the centre of gravity of the weighing parts passed over the edge the body stands
+    /// on? Returns that edge.
+    pub fn overturned(&self) -> Option<Edge> {
+        let (pos, _) = self.generalized();
+        let cg = planar::weight_cg_x(&self.mech, &pos);
+        let at = |e: Edge| planar::point(&pos, planar::rim(&self.mech, e)).0;
+        match self.touching {
+            [true, false] if cg < at(Edge::Left) => Some(Edge::Left),
+            [false, true] if cg > at(Edge::Right) => Some(Edge::Right),
+            _ => None,
         }
-        let f = f * (sign / self.settings.dt);
-        (f.x, f.y)
+    }
+
+    fn foundation_velocity_x(&self) -> f64 {
+        self.world.bodies[self.foundation].linvel().x
     }
 }
 
@@ -573,7 +773,6 @@ fn check_settings(s: &SimSettings) -> Result<(), SimError> {
     pos("dt", s.dt)?;
     pos("contact frequency", s.contact_hz)?;
     pos("contact damping ratio", s.contact_damping)?;
-    pos("uplift threshold", s.uplift_threshold)?;
     if !(s.prediction_distance.is_finite() && s.prediction_distance >= 0.0) {
         return Err(SimError::Setting(format!(
             "prediction distance must be >= 0, got {}",
@@ -643,13 +842,16 @@ fn base_collider(mech: &Mechanism, s: &SimSettings) -> Result<ColliderBuilder, S
 pub struct SimRun {
     /// Probes, one per step (plus the initial state at `t = 0`).
     pub series: Series,
+    /// Events.
+    pub events: Events,
     /// Largest horizontal slip of the base relative to the foundation, m.
     pub max_slip: f64,
     /// Number of steps taken.
     pub steps: usize,
 }
 
-/// Runs the scene to `t_end` (s). `progress` is called now and then with the simulated time.
+/// Runs the scene to `t_end` (s), or until the body overturns. `progress` is called now and
+/// then with the simulated time.
 pub fn run(
     mech: &Mechanism,
     ground: &GroundMotion,
@@ -660,27 +862,10 @@ pub fn run(
 ) -> Result<SimRun, SimError> {
     let mut scene = Scene::new(mech, ground, settings, init)?;
     let n = (t_end / settings.dt).round() as usize;
-    let mut s = Series::default();
-    let thr = settings.uplift_threshold;
-    let push = |s: &mut Series, x: &Sample| {
-        s.t.push(x.t);
-        s.ground_accel.push(x.ground_accel);
-        s.theta.push(x.theta);
-        s.omega.push(x.omega);
-        s.theta_ddot.push(x.theta_ddot);
-        s.theta_ddot_smooth.push(x.theta_ddot);
-        s.uplift_left.push(x.uplift_left);
-        s.uplift_right.push(x.uplift_right);
-        s.bulging_disp.push(x.bulging_disp);
-        s.bulging_abs_accel.push(x.bulging_abs_accel);
-        s.base_shear.push(x.base_shear);
-        s.reaction.push(x.reaction);
-        s.support
-            .push(Support::from_uplift(x.uplift_left, x.uplift_right, thr));
-    };
+    let mut series = Series::with_capacity(n + 1);
     // The initial state as sample 0 (forces unknown before the first step: the static weight).
     let (l, r) = scene.rim_points();
-    let init_sample = Sample {
+    series.push(&Sample {
         t: 0.0,
         ground_accel: ground.accel(0.0),
         theta: init.theta,
@@ -692,22 +877,68 @@ pub fn run(
         bulging_abs_accel: 0.0,
         base_shear: 0.0,
         reaction: mech.total_weight() * ground.gravity_scale(0.0),
+        contact_left: 0.0,
+        contact_right: 0.0,
+        support: Support::from_touching(scene.touching()),
         slip: 0.0,
-    };
-    push(&mut s, &init_sample);
+    });
+    let mut log = EventLog::new(scene.touching());
     let mut max_slip: f64 = 0.0;
     let every = (n / 200).max(1);
+    let mut steps = 0;
     for i in 0..n {
+        let t0 = scene.time();
         let x = scene.step()?;
+        steps += 1;
+        // Facts in time order: the impact of the step, the lifts (their forces reached zero
+        // at or after it), then the contact state at the step's end.
+        if let Some((tau, landing, omega_before, omega_after)) = scene.last_impact() {
+            let tc = t0 + tau;
+            for (k, e) in [Edge::Left, Edge::Right].into_iter().enumerate() {
+                if landing[k] {
+                    log.impact(tc, e, omega_before, omega_after);
+                }
+            }
+        }
+        let lifted = scene.lifted_at();
+        let mut order = [0usize, 1];
+        order.sort_by(|&a, &b| {
+            lifted[a]
+                .unwrap_or(f64::INFINITY)
+                .total_cmp(&lifted[b].unwrap_or(f64::INFINITY))
+        });
+        let mut state = log.touching();
+        for k in order {
+            if let Some(tl) = lifted[k] {
+                state[k] = false;
+                log.contact(tl, state, [x.uplift_left, x.uplift_right]);
+            }
+        }
+        log.contact(x.t, scene.touching(), [x.uplift_left, x.uplift_right]);
         max_slip = max_slip.max(x.slip.abs());
-        push(&mut s, &x);
+        series.push(&x);
+        if let Some(edge) = scene.overturned() {
+            log.overturned(x.t, edge);
+            break;
+        }
         if i % every == 0 {
             progress(x.t);
         }
     }
+    let mut events = log.finish(scene.time());
+    if settings.impact == ImpactMode::Solver {
+        // Rapier's own solver reports no impulse: measure each landing from the series.
+        for l in &mut events.landings {
+            let (before, after) = events::measure_soft_landing(&series, l.t);
+            l.omega_before = before;
+            l.omega_after = after;
+            l.omega_settled = after;
+        }
+    }
     Ok(SimRun {
-        series: s,
+        series,
+        events,
         max_slip,
-        steps: n,
+        steps,
     })
 }

@@ -17,6 +17,21 @@ pub enum ContactGeometry {
     Hull(u32),
 }
 
+/// Who resolves a landing impact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ImpactMode {
+    /// An impact stage applies Newton's impact law ([`crate::impact`]) at the instant a lifted
+    /// rim point reaches the ground (the step is split there), with the set restitution and
+    /// friction; Rapier's contacts carry the body before and after (the colliders' own
+    /// restitution is 0). The default: it meets the law for every aspect ratio and `e`.
+    Law,
+    /// Rapier's own solver resolves the impact through its soft contacts, with the set
+    /// restitution on the colliders (the first build; misses the law for squat bodies and
+    /// for `e > 0`, see `tests/README.md`).
+    Solver,
+}
+
 /// Which frame the scene is built in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -56,12 +71,13 @@ pub struct SimSettings {
     /// mirrors the paper's FE model, whose bottom plate was constrained not to slide; at a
     /// physical 0.5-1 the tank analogue slides under Table 1's 10 m/s^2.
     pub friction: f64,
-    /// Restitution coefficient set on the colliders (combined by Max).
+    /// Coefficient of restitution of a landing: the impact law's `e` ([`ImpactMode::Law`]),
+    /// or the colliders' restitution combined by Max ([`ImpactMode::Solver`]).
     pub restitution: f64,
+    /// Who resolves landing impacts.
+    pub impact: ImpactMode,
     /// Frame of the scene.
     pub frame: Frame,
-    /// Lift of a rim point above which the edge counts as off the ground, m.
-    pub uplift_threshold: f64,
     /// Anchor the body (a fixed body: no rocking, no sliding), to check the oscillator alone.
     pub anchored: bool,
 }
@@ -78,8 +94,8 @@ impl Default for SimSettings {
             geometry: ContactGeometry::Cuboid,
             friction: 10.0,
             restitution: 0.0,
+            impact: ImpactMode::Law,
             frame: Frame::Ground,
-            uplift_threshold: 1e-4,
             anchored: false,
         }
     }

@@ -5,13 +5,14 @@
 //! expected value is non-zero), tolerance and pass. The theory is computed, not tabulated, so
 //! the suite runs for any block shape.
 
+pub mod landings;
+
 use serde::Serialize;
 
-use crate::events;
 use crate::excitation::GroundMotion;
 use crate::mechanism::{InitialState, Mechanism};
 use crate::model::BlockModel;
-use crate::ode::{self, LandingRule, OdeSettings};
+use crate::ode::{self, OdeSettings};
 use crate::sim::{self, SimError, SimSettings};
 
 /// One validation check.
@@ -194,7 +195,7 @@ pub fn housner(
         ..InitialState::default()
     };
     let run = sim::run(&m, &ground, &s, init, t_end, |_| {})?;
-    let ev = events::detect(&run.series, s.uplift_threshold);
+    let ev = &run.events;
     // The settled angular velocity after an impact is the one that carries the block to its
     // next measured peak: from the peak |theta| between this impact and the next,
     // w = sqrt(2 p^2 (cos(alpha - theta_peak) - cos(alpha))) (rigid rotation about the new
@@ -330,15 +331,12 @@ pub fn rigid_theory(
         duration,
         &OdeSettings {
             output_dt: 1e-4,
-            landing: LandingRule::Housner,
             ..OdeSettings::default()
         },
     )?;
     let peak = r.series.theta.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    // The time the rim first rises above the same threshold Rapier's events use (the exact
-    // moment balance is earlier: the first lift is slow).
-    let ev = events::detect(&r.series, SimSettings::default().uplift_threshold);
-    Ok((ev.onset.map(|o| o.t), peak))
+    // The exact moment balance: the instant an edge's contact force reaches zero.
+    Ok((r.events.onset.map(|o| o.t), peak))
 }
 
 fn rapier_block(
@@ -351,9 +349,8 @@ fn rapier_block(
     let m = Mechanism::block(b);
     let ground = GroundMotion::harmonic(amplitude, period, 0.0, duration);
     let run = sim::run(&m, &ground, s, InitialState::default(), duration, |_| {})?;
-    let ev = events::detect(&run.series, s.uplift_threshold);
     let peak = run.series.theta.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-    Ok((ev.onset.map(|o| o.t), peak))
+    Ok((run.events.onset.map(|o| o.t), peak))
 }
 
 /// Rocking onset of a block under harmonic ground acceleration (see the module docs).
@@ -402,14 +399,11 @@ pub fn onset(
         });
     }
     // Bisection on the amplitude between 0.5 and 1.5 times the threshold, to 0.05 %: does
-    // the rim rise by more than 1 um (ten times the soft contact's own tilt of a flat block)
-    // within the first two cycles?
+    // an edge's contact force reach zero within the first two cycles?
     let (mut lo, mut hi) = (0.5 * threshold, 1.5 * threshold);
-    let mut s_fine = *settings;
-    s_fine.uplift_threshold = 1e-6;
     for _ in 0..12 {
         let mid = 0.5 * (lo + hi);
-        let (t, _) = rapier_block(b, mid, period, 2.0 * period, &s_fine)?;
+        let (t, _) = rapier_block(b, mid, period, 2.0 * period, settings)?;
         if t.is_some() {
             hi = mid;
         } else {
@@ -475,9 +469,6 @@ pub fn flat_drop(e: f64, settings: &SimSettings) -> Result<f64, SimError> {
     Ok(if v_in > 0.0 { v_out / v_in } else { f64::NAN })
 }
 
-/// The standard ratios of the flat-drop check.
-pub const RESTITUTIONS: [f64; 4] = [0.3, 0.5, 0.7, 0.9];
-
 /// Total mechanical energy drift of a free-rocking block with elastic landings (restitution
 /// 1, no friction): the largest `|E(t) - E(0)| / E(0)` of the body's kinetic plus potential
 /// energy, sampled every step, up to the `landings`-th landing. Returns (drift, landings
@@ -506,54 +497,25 @@ pub fn energy_drift(
     let e0 = scene.body_energy();
     let t_fall = fall_time(alpha, p2(b), theta0);
     let t_end = t_fall * (2.0 * landings as f64 + 2.0);
-    let thr = s.uplift_threshold;
     let mut count = 0usize;
     let mut worst: f64 = 0.0;
-    let mut was_up = [true, false];
+    let mut was_down = scene.touching();
     let steps = (t_end / s.dt) as usize;
     for _ in 0..steps {
-        let x = scene.step()?;
-        let up = [x.uplift_left > thr, x.uplift_right > thr];
+        scene.step()?;
+        let down = scene.touching();
         for k in 0..2 {
-            if was_up[k] && !up[k] {
+            if !was_down[k] && down[k] {
                 count += 1;
             }
         }
-        was_up = up;
+        was_down = down;
         worst = worst.max((scene.body_energy() - e0).abs() / e0);
         if count >= landings {
             break;
         }
     }
     Ok((worst, count))
-}
-
-/// Effective angular restitution of rocking landings in Rapier for a set collider
-/// restitution: `-omega_after / omega_before` (settled values of [`events::detect`]) averaged
-/// over the landings of a run. For the block: free rocking from `alpha / 2`; for a mechanism
-/// under a ground motion: every landing of the run.
-pub fn rocking_restitution(
-    m: &Mechanism,
-    ground: &GroundMotion,
-    init: InitialState,
-    t_end: f64,
-    e: f64,
-    settings: &SimSettings,
-) -> Result<(f64, usize), SimError> {
-    let mut s = *settings;
-    s.restitution = e;
-    let run = sim::run(m, ground, &s, init, t_end, |_| {})?;
-    let ev = events::detect(&run.series, s.uplift_threshold);
-    let vals: Vec<f64> = ev
-        .landings
-        .iter()
-        .filter(|l| l.omega_before.abs() > 1e-3)
-        .map(|l| l.restitution())
-        .collect();
-    if vals.is_empty() {
-        return Ok((f64::NAN, 0));
-    }
-    Ok((vals.iter().sum::<f64>() / vals.len() as f64, vals.len()))
 }
 
 /// The Rapier 2DOF build against the direct integration up to the first landing: the largest

@@ -1,0 +1,261 @@
+//! The impact stage of the Rapier scene ([`super::ImpactMode::Law`]): Newton's impact law
+//! ([`crate::impact`]) applied to the Rapier bodies at the instant a lifted rim point reaches
+//! the ground.
+//!
+//! Why a stage: Rapier's solver resolves an impact with one projected Gauss-Seidel pass over
+//! soft, warm-started contacts and an end-of-step restitution pass over the "new" contact
+//! points only, without friction and without the other edge; it meets Housner's rule only for
+//! slender blocks and does not deliver a set restitution (`tests/README.md`, "Landings"). The
+//! stage solves the impact exactly on the mechanism's own mass matrix and hands Rapier bodies
+//! whose rim points already obey it, so that the step's contacts have nothing left to add.
+//!
+//! How: at the start of a step, a rim point that carried no contact force in the last step
+//! and would reach the ground within this step at its current approach speed `v` lands after
+//! `tau = height / v`. The step is split there: Rapier advances `tau`, the law sets the
+//! velocities of the body (and of a riding oscillator, which takes its share through the
+//! joint), and Rapier advances the rest of the step. The bodies' state is read into the
+//! generalized coordinates of [`crate::planar`] and written back from them.
+//!
+//! Until the stage has landed it, a lifted rim point's contacts are kept from the solver by a
+//! contact-modification hook ([`LiftedEdges`]): Rapier's speculative contacts would otherwise
+//! start the impact a step early (measured: a corner 1.4 steps of travel above the ground
+//! already took a solver impulse) and resolve part of it their own way.
+
+use rapier3d_f64::prelude::*;
+
+use super::Scene;
+use crate::impact::{self, Law};
+use crate::mechanism::OscillatorMode;
+use crate::planar::{self, Gen, Loading, Support3, Q, THETA, X, Y};
+use crate::probe::Edge;
+
+/// A landing the stage will resolve in this step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Due {
+    /// Time from the start of the step to the contact, s (`0 <= tau <= dt`).
+    pub tau: f64,
+    /// The rim points that land (left, right).
+    pub landing: [bool; 2],
+}
+
+/// One impact resolved by the stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Resolved {
+    /// Time from the start of the step to the contact, s.
+    pub tau: f64,
+    /// The rim points that landed (left, right).
+    pub landing: [bool; 2],
+    /// Angular velocity at the contact, before the impact, rad/s.
+    pub omega_before: f64,
+    /// Angular acceleration just after the impact, rad/s^2.
+    pub theta_ddot_after: f64,
+}
+
+/// The support state of the contact flags (left, right).
+fn support_of(touching: [bool; 2]) -> Support3 {
+    match touching {
+        [true, true] => Support3::Held,
+        [true, false] => Support3::Pivot(Edge::Left),
+        [false, true] => Support3::Pivot(Edge::Right),
+        [false, false] => Support3::Free,
+    }
+}
+
+/// The contact-modification hook: drops the solver contacts of the rim points that are off
+/// the ground and not yet landed by the stage.
+pub(super) struct LiftedEdges {
+    /// The body's collider.
+    pub body_collider: ColliderHandle,
+    /// The body's rigid body.
+    pub body: RigidBodyHandle,
+    /// Which edges' contacts to drop (left, right).
+    pub lifted: [bool; 2],
+}
+
+impl PhysicsHooks for LiftedEdges {
+    fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
+        if !self.lifted.iter().any(|&l| l) {
+            return;
+        }
+        if context.collider1 != self.body_collider && context.collider2 != self.body_collider {
+            return;
+        }
+        let body_first = context.collider1 == self.body_collider;
+        let pose = *context.bodies[self.body].position();
+        let lifted = self.lifted;
+        if let Some(m) = context.rigid_mut() {
+            // Inside the hook the anchors are world-space points.
+            m.solver_contacts.retain(|c| {
+                let p = if body_first { c.anchor1 } else { c.anchor2 };
+                let local = pose.inverse_transform_point(p);
+                let edge = usize::from(local.x >= 0.0);
+                !lifted[edge]
+            });
+        }
+    }
+}
+
+impl Scene {
+    /// The body's (and a riding oscillator's) state as generalized coordinates relative to the
+    /// foundation (see [`crate::planar`]); a horizontal oscillator, which an impact leaves
+    /// alone, is given as zero.
+    pub(super) fn generalized(&self) -> (Gen, Gen) {
+        let body = &self.world.bodies[self.body];
+        let o = body.translation();
+        let q = body.rotation();
+        let theta = 2.0 * q.z.atan2(q.w);
+        let w = body.angvel().z;
+        let com = body.center_of_mass();
+        let v_com = body.linvel();
+        let vf = self.foundation_velocity_x();
+        // v_O = v_com - omega x (com - O).
+        let r = com - o;
+        let v_o = (v_com.x + w * r.y - vf, v_com.y - w * r.x);
+        let dx = self.foundation_x() - self.foundation_rest_x;
+        let (qq, qd) = match (self.mech.oscillator, self.osc) {
+            (Some(osc), _) if osc.mode == OscillatorMode::Riding => {
+                self.spring_state().unwrap_or((0.0, 0.0))
+            }
+            // The bulging mass's own horizontal displacement and velocity.
+            (Some(_), Some(h)) => {
+                let b = &self.world.bodies[h];
+                (b.translation().x - self.osc_rest_x - dx, b.linvel().x - vf)
+            }
+            _ => (0.0, 0.0),
+        };
+        ([o.x - dx, o.y, theta, qq], [v_o.0, v_o.1, w, qd])
+    }
+
+    /// Keeps the body at rest on both edges (during [`Scene::hold_until`]): its velocity is set
+    /// to zero, a riding oscillator keeps its own motion along the slider.
+    pub(super) fn hold_at_rest(&mut self) {
+        let (_, vel) = self.generalized();
+        self.set_generalized_velocity(&[0.0, 0.0, 0.0, vel[Q]]);
+    }
+
+    /// Sets the Rapier bodies' velocities from generalized velocities (relative to the
+    /// foundation); positions are left alone.
+    fn set_generalized_velocity(&mut self, vel: &Gen) {
+        let vf = self.foundation_velocity_x();
+        let w = vel[THETA];
+        let body = &mut self.world.bodies[self.body];
+        let o = body.translation();
+        let r = body.center_of_mass() - o;
+        let v_com = Vector::new(vel[X] - w * r.y + vf, vel[Y] + w * r.x, 0.0);
+        body.set_linvel(v_com, true);
+        body.set_angvel(Vector::new(0.0, 0.0, w), true);
+        let rot = *body.rotation();
+        if let (Some(h), Some(osc)) = (self.osc, self.mech.oscillator) {
+            if osc.mode == OscillatorMode::Riding {
+                let rider = &mut self.world.bodies[h];
+                let r1 = rider.translation() - o;
+                let axis = rot * Vector::X;
+                let v1 =
+                    Vector::new(vel[X] - w * r1.y + vf, vel[Y] + w * r1.x, 0.0) + axis * vel[Q];
+                rider.set_linvel(v1, true);
+                rider.set_angvel(Vector::new(0.0, 0.0, w), true);
+            }
+        }
+    }
+
+    /// The loading at the start of the step (gravity ramp, ground acceleration, pivot load at
+    /// the lower rim point), in the foundation's frame (where the generalized coordinates
+    /// are measured: the ground acceleration is a pseudo-force there in either build).
+    fn loading(&self, pos: &Gen) -> Loading {
+        let scale = self.ground.gravity_scale(self.t);
+        let lower = if planar::point(pos, planar::rim(&self.mech, Edge::Left)).1
+            <= planar::point(pos, planar::rim(&self.mech, Edge::Right)).1
+        {
+            Edge::Left
+        } else {
+            Edge::Right
+        };
+        Loading {
+            g: self.mech.g * scale,
+            ground_accel: self.ground.accel(self.t),
+            pivot_load: self.mech.pivot_load * scale,
+            load_at: lower,
+        }
+    }
+
+    /// Height above the foundation top (m) and vertical velocity (m/s) of each rim point.
+    pub(super) fn rim_motion(&self) -> [(f64, f64); 2] {
+        let (pos, vel) = self.generalized();
+        [Edge::Left, Edge::Right].map(|e| {
+            let p = planar::rim(&self.mech, e);
+            (
+                planar::point(&pos, p).1,
+                planar::point_velocity(&pos, &vel, p).1,
+            )
+        })
+    }
+
+    /// The landing in the step that starts now, if a rim point that is off the ground
+    /// (`touching` false) reaches it within `dt`.
+    pub(super) fn landing_due(&self, touching: [bool; 2], dt: f64) -> Option<Due> {
+        let motion = self.rim_motion();
+        let tau: [Option<f64>; 2] = std::array::from_fn(|i| {
+            let (y, v) = motion[i];
+            (!touching[i] && v < 0.0 && y + v * dt <= 0.0).then(|| (y.max(0.0) / -v).min(dt))
+        });
+        let first = tau.iter().flatten().copied().reduce(f64::min)?;
+        Some(Due {
+            tau: first,
+            landing: std::array::from_fn(|i| tau[i].is_some_and(|t| t <= first + 1e-12)),
+        })
+    }
+
+    /// Applies the impact law to the landing points `landing`, with the points that touched
+    /// in the last step (`touching`) and any other point at the ground as candidates.
+    pub(super) fn resolve(&mut self, due: Due, touching: [bool; 2]) -> Resolved {
+        let landing = due.landing;
+        let (pos, vel_step) = self.generalized();
+        let heights = self.rim_motion().map(|(y, _)| y);
+        let candidates: [bool; 2] =
+            std::array::from_fn(|i| landing[i] || touching[i] || heights[i].abs() < 1e-9);
+        let s = &self.settings;
+        let law = Law {
+            restitution: s.restitution,
+            friction: s.friction,
+        };
+        let load = self.loading(&pos);
+        // Rapier's velocities are symplectic Euler's: the mean velocity over the last step,
+        // half a step behind its positions. The law acts on the velocity at the contact, a
+        // half step of acceleration ahead; the result goes back half a step of the motion
+        // after the impact (both errors would be first order in dt: a landing's rebound
+        // arrived 1.3 steps early per flight without this, `tests/README.md`).
+        let half = 0.5 * s.dt;
+        let before = support_of(touching);
+        let a_pre = planar::dynamics(&self.mech, before, &load, &pos, &vel_step).acc;
+        let vel: Gen = std::array::from_fn(|k| vel_step[k] + half * a_pre[k]);
+        let r = impact::settle(&self.mech, &pos, &vel, candidates, law, &load);
+        let tiny = 1e-12;
+        let after = support_of(std::array::from_fn(|i| {
+            candidates[i] && r.normal_velocity[i] <= tiny
+        }));
+        let load_after = Loading {
+            load_at: match after {
+                Support3::Pivot(e) => e,
+                _ => load.load_at,
+            },
+            ..load
+        };
+        let a_post = match after {
+            Support3::Held => [0.0; planar::N],
+            _ => planar::dynamics(&self.mech, after, &load_after, &pos, &r.vel).acc,
+        };
+        let vel_back: Gen = std::array::from_fn(|k| r.vel[k] - half * a_post[k]);
+        self.set_generalized_velocity(&vel_back);
+        if r.settles_in > 0.0 && after == Support3::Held {
+            // A rebound sequence replaced by its limit: the body stays at rest on both edges
+            // until the sequence would have died out.
+            self.hold_until = self.t + due.tau + r.settles_in;
+        }
+        Resolved {
+            tau: due.tau,
+            landing,
+            omega_before: vel[THETA],
+            theta_ddot_after: a_post[THETA],
+        }
+    }
+}
