@@ -1,17 +1,18 @@
 //! De-amplification of rocking by landing impacts: the question the paper leaves as future
 //! work. With a restitution coefficient `e` it guesses that the angular acceleration falls to
 //! `e^n` times the closed form after `n` landings (0.7 or 0.49 for one or two landings at
-//! `e = 0.7`). This module runs the Rapier tank for a set of collider restitutions and
-//! compares, landing by landing, the simulated peak filtered angular acceleration with the
-//! closed-form estimate and with that hypothesis, using both the set `e` and the effective
-//! restitution Rapier actually produced (see `tests/README.md`: the two differ).
+//! `e = 0.7`). This module runs the tank for a set of restitutions (landings by Newton's
+//! impact law, [`crate::impact`]) in the chosen engine and, beside it, in the direct
+//! integration, and compares landing by landing the simulated peak filtered angular
+//! acceleration with the closed-form estimate and with that hypothesis, with the set `e` and
+//! with the effective restitution the run's landings had.
 
 use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::excitation::GroundMotion;
 use crate::model::Model;
-use crate::run::{self, Outcome, RunError, RunOptions};
+use crate::run::{self, Engine, Outcome, RunError, RunOptions};
 
 /// One landing of a de-amplification run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -30,6 +31,10 @@ pub struct LandingRow {
     pub hypothesis_set: f64,
     /// The same with the effective restitution measured in the run.
     pub hypothesis_effective: f64,
+    /// The direct integration of the same run: its peak after its landing `n`, rad/s^2.
+    pub direct_theta_ddot_filtered: Option<f64>,
+    /// Its ratio to its own estimate at that time.
+    pub direct_ratio: Option<f64>,
 }
 
 /// One restitution coefficient.
@@ -37,11 +42,11 @@ pub struct LandingRow {
 pub struct Run {
     /// The restitution set on the colliders.
     pub restitution: f64,
-    /// Effective landing restitution: mean `|omega_after / omega_before|` over the landings
-    /// (magnitude; the sign of the transfer is in `effective_sign`).
+    /// Effective landing restitution: `sum |omega_after| / sum |omega_before|` over the
+    /// landings ([`crate::events::Events::effective_restitution`]).
     pub effective_restitution: f64,
-    /// Mean `-omega_after / omega_before` (positive: rebound about the old edge; negative:
-    /// rotation goes on about the landed edge).
+    /// The same signed (positive: rebound about the old edge; negative: rotation goes on
+    /// about the landed edge).
     pub effective_signed: f64,
     /// Landings seen in the run.
     pub landings_seen: usize,
@@ -55,10 +60,16 @@ pub struct Run {
     pub hops: usize,
     /// Largest uplift of either edge, m.
     pub max_uplift: f64,
+    /// The body overturned at this time, s (the run stopped there).
+    pub overturned: Option<f64>,
+    /// The direct integration's effective restitution and landing count, when it ran.
+    pub direct: Option<(f64, usize)>,
 }
 
 /// Runs the model once per restitution in `restitutions` (in parallel), reporting `landings`
-/// landings each. `s_record`, when given, is the constant `S` from a record's spectrum.
+/// landings each; with `direct`, the direct integration of each run beside it (skipped when
+/// the engine is the direct integration already). `s_record`, when given, is the constant `S`
+/// from a record's spectrum. Returns each run's summary and outcome.
 pub fn deamplify(
     model: &Model,
     ground: &GroundMotion,
@@ -66,6 +77,7 @@ pub fn deamplify(
     restitutions: &[f64],
     landings: usize,
     s_record: Option<f64>,
+    direct: bool,
 ) -> Result<Vec<(Run, Outcome)>, RunError> {
     restitutions
         .par_iter()
@@ -73,10 +85,27 @@ pub fn deamplify(
             let mut opts = *base;
             opts.sim.restitution = e;
             let out = run::run(model, ground, &opts, |_| {})?;
-            Ok((
-                summarise(model, &out, e, landings, s_record, opts.tank.uplift_width),
-                out,
-            ))
+            let mut summary = summarise(model, &out, e, landings, s_record, opts.tank.uplift_width);
+            if direct && opts.engine != Engine::Ode {
+                let ode = run::run(
+                    model,
+                    ground,
+                    &RunOptions {
+                        engine: Engine::Ode,
+                        ..opts
+                    },
+                    |_| {},
+                )?;
+                let d = summarise(model, &ode, e, landings, s_record, opts.tank.uplift_width);
+                for row in &mut summary.landings {
+                    if let Some(dr) = d.landings.iter().find(|x| x.n == row.n) {
+                        row.direct_theta_ddot_filtered = Some(dr.theta_ddot_filtered);
+                        row.direct_ratio = dr.ratio;
+                    }
+                }
+                summary.direct = Some((d.effective_restitution, d.landings_seen));
+            }
+            Ok((summary, out))
         })
         .collect()
 }
@@ -123,6 +152,8 @@ fn summarise(
             ratio,
             hypothesis_set: e.powi(p.landing as i32),
             hypothesis_effective: e_mag.powi(p.landing as i32),
+            direct_theta_ddot_filtered: None,
+            direct_ratio: None,
         });
     }
     // ln(ratio_n) = ln c + n ln q, least squares.
@@ -151,6 +182,8 @@ fn summarise(
         fitted_decay,
         hops: out.events.hops.len(),
         max_uplift: out.report.max_uplift_left.max(out.report.max_uplift_right),
+        overturned: out.events.overturned.map(|o| o.t),
+        direct: None,
     }
 }
 

@@ -118,8 +118,10 @@ pub struct Events {
 
 impl Events {
     /// Effective landing restitution over the landings that arrived with a measurable angular
-    /// velocity (|omega_before| > 1e-6 rad/s): the mean `|omega_after / omega_before|` and the
-    /// mean signed [`Landing::restitution`]. `None` without such a landing.
+    /// velocity (|omega_before| > 1e-6 rad/s): `sum |omega_after| / sum |omega_before|`, and
+    /// the same with the sign of [`Landing::restitution`] (`sum -omega_after sgn(omega_before)`
+    /// over the same sum). Weighting by `|omega_before|` keeps the near-dead landings at the
+    /// end of a rebound sequence from dominating. `None` without such a landing.
     pub fn effective_restitution(&self) -> Option<(f64, f64)> {
         let useful: Vec<&Landing> = self
             .landings
@@ -129,13 +131,13 @@ impl Events {
         if useful.is_empty() {
             return None;
         }
-        let n = useful.len() as f64;
-        let magnitude = useful
+        let before: f64 = useful.iter().map(|l| l.omega_before.abs()).sum();
+        let magnitude = useful.iter().map(|l| l.omega_after.abs()).sum::<f64>() / before;
+        let signed = useful
             .iter()
-            .map(|l| (l.omega_after / l.omega_before).abs())
+            .map(|l| -l.omega_after * l.omega_before.signum())
             .sum::<f64>()
-            / n;
-        let signed = useful.iter().map(|l| l.restitution()).sum::<f64>() / n;
+            / before;
         Some((magnitude, signed))
     }
 }

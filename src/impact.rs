@@ -118,7 +118,9 @@ pub fn solve(m: &Mechanism, pos: &Gen, vel: &Gen, candidates: [bool; 2], law: La
 /// Use for: every impact of an engine. Note: it replaces the tail of a geometric (Zeno)
 /// sequence of ever smaller rebounds (flights `T, e T, e^2 T, ...`) by its limit, the body at
 /// rest on the ground, reached `T / (1 - e)` later ([`Impact::settles_in`]): the engines keep
-/// the body down until then, so that where the tail is cut does not move what follows.
+/// the body down until then, so that where the tail is cut does not move what follows. At
+/// `e = 1` a rebound shorter than [`REST_TIME`] is stopped without a wait (the engines could
+/// not resolve it alike; the energy lost is that of a rebound lasting under 1 ms).
 pub fn settle(
     m: &Mechanism,
     pos: &Gen,
@@ -128,10 +130,6 @@ pub fn settle(
     load: &Loading,
 ) -> Impact {
     let r = solve(m, pos, vel, candidates, law);
-    if law.restitution >= 1.0 {
-        // Elastic rebounds do not die out: no sequence to end.
-        return r;
-    }
     let tiny = 1e-9 * Problem::new(m, pos, vel, law).speed_scale;
     let stays: [bool; 2] = std::array::from_fn(|i| candidates[i] && r.normal_velocity[i] <= tiny);
     let support = match stays {
@@ -180,10 +178,16 @@ pub fn settle(
     let Some(mut settled) = p.solve_set(set, targets) else {
         return r;
     };
-    settled.settles_in = (0..2)
-        .filter(|&i| slow[i] && flight[i].is_finite())
-        .map(|i| flight[i] / (1.0 - law.restitution))
-        .fold(0.0, f64::max);
+    // Elastic rebounds do not die out: an elastic one shorter than REST_TIME is simply
+    // stopped (the energy of a rebound shorter than 1 ms), with nothing to wait for.
+    settled.settles_in = if law.restitution < 1.0 {
+        (0..2)
+            .filter(|&i| slow[i] && flight[i].is_finite())
+            .map(|i| flight[i] / (1.0 - law.restitution))
+            .fold(0.0, f64::max)
+    } else {
+        0.0
+    };
     settled
 }
 

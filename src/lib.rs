@@ -27,6 +27,7 @@ pub mod magnification;
 pub mod mechanism;
 pub mod model;
 pub mod ode;
+pub mod overturn;
 pub mod planar;
 pub mod probe;
 pub mod recording;

@@ -117,7 +117,7 @@ pub fn header(axes: &[Axis]) -> String {
         h.push(',');
         h.push_str(a.param.name());
     }
-    h.push_str(",rocked,onset_s,onset_edge,landings,hops,max_uplift_left_m,max_uplift_right_m,max_theta_ddot_filtered_radps2,effective_s,first_peak_radps2,first_estimate_radps2,first_ratio,effective_restitution,max_slip_m,error");
+    h.push_str(",rocked,onset_s,onset_edge,landings,hops,max_uplift_left_m,max_uplift_right_m,max_theta_ddot_filtered_radps2,effective_s,first_peak_radps2,first_estimate_radps2,first_ratio,effective_restitution,max_slip_m,overturned_s,error");
     h
 }
 
@@ -207,7 +207,7 @@ fn run_case(
             let f = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
             let _ = write!(
                 row,
-                ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
+                ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},",
                 out.rocked(),
                 f(ev.onset.map(|o| o.t)),
                 ev.onset.map_or("", |o| o.edge.name()),
@@ -229,12 +229,13 @@ fn run_case(
                     e_eff.to_string()
                 },
                 f(out.max_slip),
+                f(ev.overturned.map(|o| o.t)),
             );
         }
         Err(e) => {
             let _ = write!(
                 row,
-                ",,,,,,,,,,,,,,,\"{}\"",
+                ",,,,,,,,,,,,,,,,\"{}\"",
                 e.to_string().replace('"', "'")
             );
         }

@@ -9,7 +9,7 @@ use serde_json::json;
 use tankrock::analytic::{estimate, Estimate, Parameters};
 use tankrock::model::{self, Model, TankModel};
 
-use super::args::{parse_list, parse_range_or_list};
+use super::args::{parse_list, parse_range_or_list, read_record, CsvUnit};
 
 /// Which dead-weight cases to evaluate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -88,8 +88,7 @@ pub fn run(args: Args) -> Result<u8> {
             if args.s_ratio.is_some() || args.zmax.is_some() {
                 bail!("--record sets S and zmax itself: drop --s-ratio and --zmax");
             }
-            let rec =
-                super::spectrum::read_record(path, super::simulate::CsvUnit::Mps2, args.scale)?;
+            let rec = read_record(path, CsvUnit::Mps2, args.scale)?;
             let s = tankrock::spectrum::s_ratio(&rec, tank.bulging.period, tank.bulging.damping)?;
             eprintln!(
                 "{}: PGA {:.4} m/s^2, S = sa_abs(T_b = {} s, h_b = {}) / PGA = {:.4}",

@@ -1,6 +1,20 @@
-//! Parsing of list and range arguments (`0.03,0.04,0.05`, `5:15`, `0.05:5:0.05`).
+//! The arguments shared by the commands and their conversion into library types: lists and
+//! ranges (`0.03,0.04,0.05`, `5:15`, `0.05:5:0.05`), the ground motion (`--protocol`,
+//! `--amplitude`, `--record`, ...), the engine and analogue options, record files, and the
+//! settings object every JSON output carries.
+
+use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
+use serde_json::json;
+
+use tankrock::excitation::{self, AccelUnit, GroundMotion};
+use tankrock::mechanism::OscillatorMode;
+use tankrock::model::Model;
+use tankrock::ode::LandingRule;
+use tankrock::report::Impulses;
+use tankrock::run::{Engine, RunOptions};
+use tankrock::sim::{ContactGeometry, Frame, ImpactMode};
 
 /// Parses `a,b,c` into numbers; `flag` names the option in errors.
 pub fn parse_list(flag: &str, text: &str) -> Result<Vec<f64>> {
@@ -57,6 +71,381 @@ pub fn parse_range_or_list(flag: &str, text: &str) -> Result<Vec<f64>> {
         bail!("{flag}: '{text}' has more than a million values");
     }
     Ok((0..=n).map(|i| start + i as f64 * step).collect())
+}
+
+/// Arguments shared by every command that runs a simulation.
+#[derive(Debug, Clone, clap::Args)]
+pub struct MotionArgs {
+    /// The paper's FE protocol: gravity ramped in over 1 s, then a 0.4 s sine for 4 s
+    /// (amplitude 1.0 m/s^2 unless --amplitude is given). The default when no other motion
+    /// is given.
+    #[arg(long, value_enum)]
+    pub protocol: Option<Protocol>,
+    /// Harmonic ground acceleration amplitude A, m/s^2 (with --protocol fe: the FE sine's
+    /// amplitude; Table 1 of the paper uses 10.0).
+    #[arg(long, value_name = "M/S^2")]
+    pub amplitude: Option<f64>,
+    /// Period of the harmonic ground acceleration, s (default: the model's T_b or T_1).
+    #[arg(long, value_name = "S")]
+    pub period: Option<f64>,
+    /// Start time of the harmonic ground acceleration, s.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub start: f64,
+    /// Duration of the harmonic ground acceleration, s.
+    #[arg(long, value_name = "S", default_value_t = 4.0)]
+    pub duration: f64,
+    /// A recorded accelerogram: PEER .AT2 (in g) or two-column CSV (time s, acceleration).
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
+    /// Scale factor applied to the record's accelerations.
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
+    pub scale: f64,
+    /// Unit of a CSV record's acceleration column.
+    #[arg(long, value_enum, default_value_t = CsvUnit::Mps2)]
+    pub record_unit: CsvUnit,
+}
+
+/// Ground-motion protocols.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Protocol {
+    /// The paper's explicit FE run (Section 5).
+    Fe,
+}
+
+/// Unit of a CSV record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CsvUnit {
+    /// m/s^2.
+    Mps2,
+    /// g (9.80665 m/s^2).
+    G,
+}
+
+impl From<CsvUnit> for AccelUnit {
+    fn from(u: CsvUnit) -> Self {
+        match u {
+            CsvUnit::Mps2 => AccelUnit::MetresPerSecondSquared,
+            CsvUnit::G => AccelUnit::G,
+        }
+    }
+}
+
+/// Arguments of the engine and the analogue.
+#[derive(Debug, Clone, clap::Args)]
+pub struct EngineArgs {
+    /// Engine: the Rapier scene or the direct integration (independent of Rapier).
+    #[arg(long, value_enum, default_value_t = EngineArg::Rapier)]
+    pub engine: EngineArg,
+    /// Ratio of uplift width to diameter selecting the tank's effective masses (tabulated
+    /// in the model).
+    #[arg(long, value_name = "RATIO", default_value_t = 0.04)]
+    pub uplift_width: f64,
+    /// Tank analogue: the bulging mass moves horizontally without weight (the paper's
+    /// ledger), or rides on the tank with weight and inertia (the literal 2DOF mapping).
+    #[arg(long, value_enum, default_value_t = AnalogueArg::Horizontal)]
+    pub analogue: AnalogueArg,
+    /// Carry the liquid that does not rock as a vertical load at the pivot (tank models).
+    /// Without it the pivot goes into tension and the tank slides (see README).
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub pivot_load: OnOff,
+    /// Coefficient of restitution of the landings, in [0, 1]: Newton's impact law at the rim
+    /// points takes it (both engines); with --impact solver it is set on Rapier's colliders.
+    /// Default 0.
+    #[arg(long, value_name = "E")]
+    pub restitution: Option<f64>,
+    /// Who resolves a landing in Rapier: the impact law at the instant of contact (law), or
+    /// Rapier's own solver with its collider restitution (solver, the first build).
+    #[arg(long, value_enum, default_value_t = ImpactArg::Law)]
+    pub impact: ImpactArg,
+    /// Landing rule of the direct integration: Newton's impact law at the rim points
+    /// (newton), angular momentum about the new edge (housner), or theta'+ = -e theta'- about
+    /// the old edge (rebound).
+    #[arg(long, value_enum, default_value_t = LandingArg::Newton)]
+    pub landing: LandingArg,
+    /// Rapier time step, s (also the output interval of the direct integrator). Default 5e-5,
+    /// chosen by `tankrock validate sweep`.
+    #[arg(long, value_name = "S")]
+    pub dt: Option<f64>,
+    /// Rapier solver substeps. Default 1 (the explicit spring needs it).
+    #[arg(long, value_name = "N")]
+    pub substeps: Option<usize>,
+    /// Projected Gauss-Seidel iterations per substep. Default 1.
+    #[arg(long, value_name = "N")]
+    pub pgs_iterations: Option<usize>,
+    /// Natural frequency of the soft contact, Hz. Default 1000.
+    #[arg(long, value_name = "HZ")]
+    pub contact_hz: Option<f64>,
+    /// Anchor the body (no rocking, no sliding): the oscillator alone.
+    #[arg(long)]
+    pub anchored: bool,
+    /// Damping ratio of the soft contact. Default 10.
+    #[arg(long, value_name = "ZETA")]
+    pub contact_damping: Option<f64>,
+    /// Contact geometry of the base: cuboid, cylinder or hull:N (an N-gon prism). Default
+    /// cuboid.
+    #[arg(long, value_name = "GEOMETRY")]
+    pub geometry: Option<String>,
+    /// Coulomb friction coefficient of the contact. Default 10, which mirrors the paper's FE
+    /// model (its bottom plate was constrained not to slide); 0.5-1 is a physical value.
+    #[arg(long, value_name = "MU")]
+    pub friction: Option<f64>,
+    /// Frame: ground (fixed foundation, pseudo-forces; the default) or inertial (moving
+    /// foundation; every part then feels the ground through the contact).
+    #[arg(long, value_enum)]
+    pub frame: Option<FrameArg>,
+    /// Low-pass cut-off of the angular acceleration, Hz (the paper: 3 Hz).
+    #[arg(long, value_name = "HZ", default_value_t = 3.0)]
+    pub filter_hz: f64,
+    /// Order of the zero-phase Butterworth low-pass.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub filter_order: usize,
+    /// Filter the angular acceleration with the landing impulses (as the paper's FE result)
+    /// or without them.
+    #[arg(long, value_enum, default_value_t = ImpulsesArg::Include)]
+    pub impulses: ImpulsesArg,
+    /// End time of the run, s (default: when the ground motion ends).
+    #[arg(long, value_name = "S")]
+    pub end: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum EngineArg {
+    /// rapier3d (f64).
+    Rapier,
+    /// Direct integration (Dormand-Prince with event detection).
+    Ode,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ImpactArg {
+    /// Newton's impact law applied at the instant of contact.
+    Law,
+    /// Rapier's solver and collider restitution.
+    Solver,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum LandingArg {
+    /// Newton's impact law at the rim points.
+    Newton,
+    /// Angular momentum about the new edge (Housner).
+    Housner,
+    /// theta'+ = -e theta'- about the old edge.
+    Rebound,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AnalogueArg {
+    /// Bulging mass moves horizontally, no weight, no rigid inertia.
+    Horizontal,
+    /// Bulging mass rides on the tank with weight and inertia.
+    Riding,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrameArg {
+    /// Fixed foundation, pseudo-forces.
+    Ground,
+    /// Kinematic foundation moving with the ground.
+    Inertial,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ImpulsesArg {
+    /// With the landing impulses.
+    Include,
+    /// Without them.
+    Exclude,
+}
+
+/// The period the harmonic motion defaults to.
+fn default_period(model: &Model) -> Option<f64> {
+    match model {
+        Model::Tank(t) => Some(t.bulging.period),
+        Model::TwoDof(m) => Some(m.t_1),
+        Model::Block(_) => None,
+    }
+}
+
+/// Builds the ground motion from the arguments.
+pub fn ground_motion(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
+    let finite = |name: &str, v: f64| -> Result<()> {
+        if !v.is_finite() {
+            bail!("{name} must be a finite number, got {v}");
+        }
+        Ok(())
+    };
+    finite("--scale", m.scale)?;
+    if let Some(path) = &m.record {
+        if m.protocol.is_some() || m.amplitude.is_some() || m.period.is_some() {
+            bail!("--record cannot be combined with --protocol, --amplitude or --period");
+        }
+        let rec = read_record(path, m.record_unit, m.scale)?;
+        return Ok(GroundMotion::Record(rec));
+    }
+    if let Some(a) = m.amplitude {
+        finite("--amplitude", a)?;
+    }
+    if m.protocol == Some(Protocol::Fe) || (m.amplitude.is_none() && m.period.is_none()) {
+        if m.period.is_some() {
+            bail!("--protocol fe fixes the period at 0.4 s; drop --period");
+        }
+        return Ok(GroundMotion::fe_protocol(m.amplitude.unwrap_or(1.0)));
+    }
+    let amplitude = m
+        .amplitude
+        .context("--period needs --amplitude (the harmonic ground acceleration, m/s^2)")?;
+    let period = match m.period.or(default_period(model)) {
+        Some(p) => p,
+        None => bail!("--period is required for a block model (no natural period to default to)"),
+    };
+    if !(period.is_finite() && period > 0.0) {
+        bail!("--period must be positive, got {period}");
+    }
+    if !(m.duration.is_finite() && m.duration > 0.0) {
+        bail!("--duration must be positive, got {}", m.duration);
+    }
+    if !(m.start.is_finite() && m.start >= 0.0) {
+        bail!("--start must be >= 0, got {}", m.start);
+    }
+    Ok(GroundMotion::harmonic(
+        amplitude, period, m.start, m.duration,
+    ))
+}
+
+/// Builds the run options from the arguments.
+pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> {
+    let mut o = RunOptions {
+        engine: match e.engine {
+            EngineArg::Rapier => Engine::Rapier,
+            EngineArg::Ode => Engine::Ode,
+        },
+        ..RunOptions::default()
+    };
+    o.tank.uplift_width = e.uplift_width;
+    o.tank.mode = match e.analogue {
+        AnalogueArg::Horizontal => OscillatorMode::Horizontal,
+        AnalogueArg::Riding => OscillatorMode::Riding,
+    };
+    o.tank.pivot_load = e.pivot_load == OnOff::On;
+    if let Some(r) = e.restitution {
+        if !(r.is_finite() && (0.0..=1.0).contains(&r)) {
+            bail!("--restitution must be in [0, 1], got {r}");
+        }
+        o.sim.restitution = r;
+    }
+    o.sim.impact = match e.impact {
+        ImpactArg::Law => ImpactMode::Law,
+        ImpactArg::Solver => ImpactMode::Solver,
+    };
+    o.landing = match e.landing {
+        LandingArg::Newton => LandingRule::Newton,
+        LandingArg::Housner => LandingRule::Housner,
+        LandingArg::Rebound => LandingRule::Rebound,
+    };
+    if let Some(dt) = e.dt {
+        o.sim.dt = dt;
+    }
+    if let Some(n) = e.substeps {
+        o.sim.substeps = n;
+    }
+    if let Some(n) = e.pgs_iterations {
+        o.sim.pgs_iterations = n;
+    }
+    o.sim.anchored = e.anchored;
+    if let Some(hz) = e.contact_hz {
+        o.sim.contact_hz = hz;
+    }
+    if let Some(z) = e.contact_damping {
+        o.sim.contact_damping = z;
+    }
+    if let Some(mu) = e.friction {
+        o.sim.friction = mu;
+    }
+    if let Some(f) = e.frame {
+        o.sim.frame = match f {
+            FrameArg::Ground => Frame::Ground,
+            FrameArg::Inertial => Frame::Inertial,
+        };
+    }
+    if let Some(g) = &e.geometry {
+        o.sim.geometry = parse_geometry(g)?;
+    }
+    if !(o.sim.dt.is_finite() && o.sim.dt > 0.0 && o.sim.dt <= 0.01) {
+        bail!("--dt must be in (0, 0.01] s, got {}", o.sim.dt);
+    }
+    o.filter.cutoff_hz = e.filter_hz;
+    o.filter.order = e.filter_order;
+    o.filter.impulses = match e.impulses {
+        ImpulsesArg::Include => Impulses::Include,
+        ImpulsesArg::Exclude => Impulses::Exclude,
+    };
+    o.end = e.end.unwrap_or_else(|| ground.end_time());
+    if !(o.end.is_finite() && o.end > 0.0) {
+        bail!("--end must be positive, got {}", o.end);
+    }
+    if o.end / o.sim.dt > 2.0e8 {
+        bail!("--end / --dt asks for more than 2e8 steps; shorten the run or raise --dt");
+    }
+    Ok(o)
+}
+
+fn parse_geometry(s: &str) -> Result<ContactGeometry> {
+    match s {
+        "cuboid" => Ok(ContactGeometry::Cuboid),
+        "cylinder" => Ok(ContactGeometry::Cylinder),
+        _ => {
+            if let Some(n) = s.strip_prefix("hull:") {
+                let n: u32 = n
+                    .parse()
+                    .with_context(|| format!("--geometry {s}: N in hull:N must be an integer"))?;
+                Ok(ContactGeometry::Hull(n))
+            } else {
+                bail!("--geometry must be cuboid, cylinder or hull:N, got '{s}'")
+            }
+        }
+    }
+}
+
+/// The settings object of the JSON output.
+pub fn settings_json(opts: &RunOptions, ground: &GroundMotion) -> serde_json::Value {
+    json!({
+        "engine": opts.engine,
+        "sim": opts.sim,
+        "landing_rule": opts.landing,
+        "uplift_width": opts.tank.uplift_width,
+        "analogue": opts.tank.mode,
+        "pivot_load": opts.tank.pivot_load,
+        "filter": opts.filter,
+        "end": opts.end,
+        "ground": ground.describe(),
+    })
+}
+
+/// Reads a record file by its extension.
+pub fn read_record(
+    path: &std::path::Path,
+    unit: CsvUnit,
+    scale: f64,
+) -> Result<excitation::Record> {
+    if !scale.is_finite() {
+        bail!("--scale must be finite, got {scale}");
+    }
+    let rec = excitation::read_record(path, unit.into())?;
+    Ok(rec.scaled(scale))
+}
+
+/// A temporary sibling of `path` for atomic writes.
+pub fn tmp_path(path: &Path) -> PathBuf {
+    tankrock::atomic::partial_path(path)
 }
 
 #[cfg(test)]

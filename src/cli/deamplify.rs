@@ -12,14 +12,14 @@ use tankrock::model::{self, Model};
 use tankrock::{figure, recording, spectrum};
 
 use super::args::parse_list;
-use super::simulate::{ground_motion, run_options, EngineArgs, MotionArgs};
+use super::args::{ground_motion, run_options, settings_json, tmp_path, EngineArgs, MotionArgs};
 
 /// Arguments of `tankrock deamplify`.
 #[derive(Debug, clap::Args)]
 #[command(
-    long_about = "For each set restitution coefficient, runs the Rapier tank and reports \
-the effective landing restitution it produced and, for each landing n, the peak filtered angular \
-acceleration after it, the closed-form estimate at that time (Eq. 16 with S from the \
+    long_about = "For each restitution coefficient, runs the tank (landings by Newton's \
+impact law) in Rapier and in the direct integration, and reports the effective landing \
+restitution and, for each landing n, the peak filtered angular acceleration after it, the closed-form estimate at that time (Eq. 16 with S from the \
 magnification growth, or from the record's spectrum), their ratio, and the paper's hypothesis \
 e^n with the set and with the effective e. The verdict lists the landings at which the simulated \
 ratio is within 25 % of e^n, and the decay per landing fitted to the simulated ratios."
@@ -27,9 +27,12 @@ ratio is within 25 % of e^n, and the decay per landing fitted to the simulated r
 pub struct Args {
     /// Model file (tank), e.g. models/lng-51m.toml.
     pub model: PathBuf,
-    /// Restitution coefficients set on the colliders, comma-separated.
+    /// Restitution coefficients of the landings (Newton's impact law), comma-separated.
     #[arg(long, value_name = "LIST", default_value = "0,0.3,0.5,0.7,0.9,1.0")]
     pub restitution: String,
+    /// Leave out the direct integration that runs beside each Rapier run.
+    #[arg(long)]
+    pub no_direct: bool,
     /// Landings reported per run.
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub landings: usize,
@@ -71,20 +74,28 @@ pub fn run(args: Args) -> Result<u8> {
         }
         _ => None,
     };
-    let results = deamplify::deamplify(&model, &ground, &opts, &es, args.landings, s_record)
-        .with_context(|| format!("simulating {}", args.model.display()))?;
+    let results = deamplify::deamplify(
+        &model,
+        &ground,
+        &opts,
+        &es,
+        args.landings,
+        s_record,
+        !args.no_direct,
+    )
+    .with_context(|| format!("simulating {}", args.model.display()))?;
     let runs: Vec<Run> = results.iter().map(|(r, _)| r.clone()).collect();
 
     if let Some(csv) = &args.csv {
-        let tmp = super::simulate::tmp_path(csv);
+        let tmp = tmp_path(csv);
         let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        writeln!(f, "restitution,effective_restitution,n,t_s,theta_ddot_filtered_radps2,estimate_radps2,ratio,hypothesis_set,hypothesis_effective")?;
+        writeln!(f, "restitution,effective_restitution,n,t_s,theta_ddot_filtered_radps2,estimate_radps2,ratio,hypothesis_set,hypothesis_effective,direct_theta_ddot_filtered_radps2,direct_ratio")?;
         for r in &runs {
             for l in &r.landings {
                 let o = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
                 writeln!(
                     f,
-                    "{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{}",
                     r.restitution,
                     r.effective_restitution,
                     l.n,
@@ -93,7 +104,9 @@ pub fn run(args: Args) -> Result<u8> {
                     o(l.estimate),
                     o(l.ratio),
                     l.hypothesis_set,
-                    l.hypothesis_effective
+                    l.hypothesis_effective,
+                    o(l.direct_theta_ddot_filtered),
+                    o(l.direct_ratio)
                 )?;
             }
         }
@@ -121,10 +134,8 @@ pub fn run(args: Args) -> Result<u8> {
                 name: format!("deamplify {}", model.name()),
                 model_text: std::fs::read_to_string(&args.model).unwrap_or_default(),
                 command: std::env::args().collect::<Vec<_>>().join(" "),
-                settings: serde_json::to_string_pretty(&super::simulate::settings_json(
-                    &opts, &ground,
-                ))
-                .unwrap_or_default(),
+                settings: serde_json::to_string_pretty(&settings_json(&opts, &ground))
+                    .unwrap_or_default(),
                 outcome: first,
                 restitution: first_run.restitution,
                 compare,
@@ -150,9 +161,13 @@ pub fn run(args: Args) -> Result<u8> {
     }
     for r in &runs {
         println!(
-            "\nset e = {}: effective restitution {:.4} (signed {:.4}), {} landings, {} hops, max uplift {:.2} mm",
-            r.restitution, r.effective_restitution, r.effective_signed, r.landings_seen, r.hops, r.max_uplift * 1e3
+            "\nset e = {}: effective restitution {:.4} (signed {:.4}), {} landings, {} hops, max uplift {:.2} mm{}",
+            r.restitution, r.effective_restitution, r.effective_signed, r.landings_seen, r.hops, r.max_uplift * 1e3,
+            r.direct.map_or(String::new(), |(e, n)| format!("; direct integration: {e:.4}, {n} landings"))
         );
+        if let Some(t) = r.overturned {
+            println!("  OVERTURNED at t = {t:.4} s: the run stopped there");
+        }
         if let Some((p, e)) = r.before_first {
             println!(
                 "  before the first landing: {:.4} rad/s^2 (estimate {})",
@@ -161,18 +176,19 @@ pub fn run(args: Args) -> Result<u8> {
             );
         }
         println!(
-            "{:>4} {:>9} {:>12} {:>12} {:>8} {:>9} {:>9}",
-            "n", "t s", "sim rad/s2", "Eq.16", "ratio", "e^n set", "e^n eff"
+            "{:>4} {:>9} {:>12} {:>12} {:>8} {:>12} {:>9} {:>9}",
+            "n", "t s", "sim rad/s2", "Eq.16", "ratio", "direct ratio", "e^n set", "e^n eff"
         );
         for l in &r.landings {
             let o = |x: Option<f64>, d: usize| x.map_or("-".into(), |v| format!("{v:.d$}"));
             println!(
-                "{:>4} {:>9.4} {:>12.4} {:>12} {:>8} {:>9.4} {:>9.4}",
+                "{:>4} {:>9.4} {:>12.4} {:>12} {:>8} {:>12} {:>9.4} {:>9.4}",
                 l.n,
                 l.t,
                 l.theta_ddot_filtered,
                 o(l.estimate, 4),
                 o(l.ratio, 3),
+                o(l.direct_ratio, 3),
                 l.hypothesis_set,
                 l.hypothesis_effective
             );

@@ -5,6 +5,7 @@ mod args;
 mod bench;
 mod deamplify;
 mod magnification;
+mod overturn;
 mod simulate;
 mod spectrum;
 mod sweep;
@@ -46,6 +47,8 @@ enum Command {
     Deamplify(deamplify::Args),
     /// Response spectra of a recorded accelerogram.
     Spectrum(spectrum::Args),
+    /// The smallest one-sine pulse that overturns a model, per period (rocking spectrum).
+    Overturn(overturn::Args),
     /// A parameter sweep in parallel, one CSV row per case.
     Sweep(sweep::Args),
     /// Join the shard files of a sweep.
@@ -73,6 +76,7 @@ pub fn run() -> ExitCode {
         Command::Validate(a) => validate::run(a),
         Command::Deamplify(a) => deamplify::run(a),
         Command::Spectrum(a) => spectrum::run(a),
+        Command::Overturn(a) => overturn::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::SweepMerge(a) => sweep::merge(a),
     };

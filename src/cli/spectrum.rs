@@ -8,8 +8,7 @@ use serde_json::json;
 use tankrock::excitation;
 use tankrock::{figure, spectrum};
 
-use super::args::{parse_list, parse_range_or_list};
-use super::simulate::CsvUnit;
+use super::args::{parse_list, parse_range_or_list, read_record, CsvUnit};
 
 /// Arguments of `tankrock spectrum`.
 #[derive(Debug, clap::Args)]
@@ -69,19 +68,6 @@ pub fn periods(spec: &str) -> Result<Vec<f64>> {
         bail!("--periods: periods must be positive, got {p}");
     }
     Ok(v)
-}
-
-/// Reads a record file by its extension.
-pub fn read_record(
-    path: &std::path::Path,
-    unit: CsvUnit,
-    scale: f64,
-) -> Result<excitation::Record> {
-    if !scale.is_finite() {
-        bail!("--scale must be finite, got {scale}");
-    }
-    let rec = excitation::read_record(path, unit.into())?;
-    Ok(rec.scaled(scale))
 }
 
 /// Runs the command.

@@ -10,7 +10,7 @@ use tankrock::model;
 use tankrock::sweep::{self, Axis, MotionTemplate, Param};
 
 use super::args::parse_range_or_list;
-use super::simulate::{run_options, EngineArgs};
+use super::args::{read_record, run_options, tmp_path, CsvUnit, EngineArgs};
 
 /// Arguments of `tankrock sweep`.
 #[derive(Debug, clap::Args)]
@@ -81,7 +81,7 @@ fn write_out(path: &Option<PathBuf>, text: &str) -> Result<()> {
             Ok(())
         }
         Some(p) => {
-            let tmp = super::simulate::tmp_path(p);
+            let tmp = tmp_path(p);
             std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
             std::fs::rename(&tmp, p).with_context(|| format!("writing {}", p.display()))?;
             Ok(())
@@ -113,11 +113,7 @@ pub fn run(args: Args) -> Result<u8> {
         bail!("--jobs must be 1..=256, got {}", args.jobs);
     }
     let template = match &args.record {
-        Some(p) => MotionTemplate::Record(super::spectrum::read_record(
-            p,
-            super::simulate::CsvUnit::Mps2,
-            1.0,
-        )?),
+        Some(p) => MotionTemplate::Record(read_record(p, CsvUnit::Mps2, 1.0)?),
         None if args.harmonic => MotionTemplate::Harmonic {
             amplitude: 1.0,
             period: args.period,

@@ -129,6 +129,18 @@ pub enum Which {
         #[arg(long)]
         json: bool,
     },
+    /// Overturning under one-sine pulses: the threshold amplitude in Rapier against the
+    /// exact rigid theory, and the time of overturning under a stronger pulse.
+    Overturn {
+        #[command(flatten)]
+        block: BlockArgs,
+        /// Periods of the pulse, s (list).
+        #[arg(long, value_name = "S,...", default_value = "1,2")]
+        periods: String,
+        /// One JSON object.
+        #[arg(long)]
+        json: bool,
+    },
     /// Total energy drift over 10 elastic landings (restitution 1, no friction).
     Energy {
         #[command(flatten)]
@@ -560,6 +572,21 @@ pub fn run(args: Args) -> Result<u8> {
                 EXIT_CHECK_FAILED
             });
         }
+        Which::Overturn {
+            block,
+            periods,
+            json,
+        } => {
+            let ps = super::args::parse_list("--periods", &periods)?;
+            if let Some(p) = ps.iter().find(|p| !(**p > 0.0 && **p <= 20.0)) {
+                anyhow::bail!("--periods: {p} s is not a period in (0, 20] s");
+            }
+            (
+                validate::overturning(&block.block()?, &ps, &s)?,
+                json!({}),
+                json,
+            )
+        }
         Which::Energy { block, json } => {
             let (c, e) = energy_checks(&block.block()?, &s)?;
             (c, e, json)
@@ -585,6 +612,7 @@ pub fn run(args: Args) -> Result<u8> {
             all.extend(rows.into_iter().map(|r| r.check));
             let (c, _) = energy_checks(&b, &s)?;
             all.extend(c);
+            all.extend(validate::overturning(&b, &[1.0, 2.0], &s)?);
             all.extend(core_checks(&models, &s)?);
             (all, json!({}), json)
         }

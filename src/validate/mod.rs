@@ -585,3 +585,60 @@ pub fn anchored_growth(
     }
     Ok(worst)
 }
+
+/// Overturning of a block under one-sine pulses: the threshold amplitude found in Rapier
+/// against the exact rigid theory (the direct integration, same scan and bisection) at each
+/// of `periods` (s), within three bisection brackets (`overturn::BISECT_TOLERANCE`: both are
+/// located to that width); and, under a pulse 20 % above the first threshold, the time of
+/// overturning in both engines within 10 ms.
+pub fn overturning(
+    b: &BlockModel,
+    periods: &[f64],
+    settings: &SimSettings,
+) -> Result<Vec<Check>, crate::run::RunError> {
+    use crate::overturn::{self, Outcome};
+    use crate::run::{Engine, RunOptions};
+    let model = crate::model::Model::Block(b.clone());
+    let rapier = RunOptions {
+        sim: *settings,
+        ..RunOptions::default()
+    };
+    let exact = RunOptions {
+        engine: Engine::Ode,
+        ..rapier
+    };
+    let onset = b.g * b.width / b.height;
+    let mut checks = Vec::new();
+    for &t in periods {
+        let e = overturn::threshold(&model, t, onset, &exact)?;
+        let r = overturn::threshold(&model, t, onset, &rapier)?;
+        checks.push(Check::relative(
+            format!("overturn T = {t} s: threshold amplitude, m/s^2"),
+            r.amplitude.unwrap_or(f64::NAN),
+            e.amplitude.unwrap_or(f64::NAN),
+            3.0 * overturn::BISECT_TOLERANCE,
+        ));
+    }
+    if let Some(&t) = periods.first() {
+        let a = 1.2
+            * overturn::threshold(&model, t, onset, &exact)?
+                .amplitude
+                .unwrap_or(f64::NAN);
+        let time = |o: Outcome| match o {
+            Outcome::Overturned(t) => t,
+            _ => f64::NAN,
+        };
+        let te = time(overturn::pulse(&model, a, t, &exact)?);
+        let tr = time(overturn::pulse(&model, a, t, &rapier)?);
+        let error = (tr - te).abs();
+        checks.push(Check {
+            name: format!("overturn T = {t} s, 1.2 x threshold: time, s"),
+            measured: tr,
+            expected: te,
+            error,
+            tolerance: 0.01,
+            pass: error <= 0.01,
+        });
+    }
+    Ok(checks)
+}
