@@ -64,12 +64,16 @@ pub struct Run {
     pub overturned: Option<f64>,
     /// The direct integration's effective restitution and landing count, when it ran.
     pub direct: Option<(f64, usize)>,
+    /// The error budget of the run from Eq. (16) to Rapier (tank models, with the direct
+    /// integration beside).
+    pub budget: Option<crate::budget::Budget>,
 }
 
 /// Runs the model once per restitution in `restitutions` (in parallel), reporting `landings`
-/// landings each; with `direct`, the direct integration of each run beside it (skipped when
-/// the engine is the direct integration already). `s_record`, when given, is the constant `S`
-/// from a record's spectrum. Returns each run's summary and outcome.
+/// landings each; with `direct`, the direct integration of each run beside it and, for tank
+/// models, the error budget (the paper's equations and both analogue engines,
+/// [`crate::budget`]). `s_record`, when given, is the constant `S` from a record's spectrum.
+/// Returns each run's summary and outcome.
 pub fn deamplify(
     model: &Model,
     ground: &GroundMotion,
@@ -85,25 +89,43 @@ pub fn deamplify(
             let mut opts = *base;
             opts.sim.restitution = e;
             let out = run::run(model, ground, &opts, |_| {})?;
-            let mut summary = summarise(model, &out, e, landings, s_record, opts.tank.uplift_width);
+            let w = opts.tank.uplift_width;
+            let mut summary = summarise(model, &out, e, landings, s_record, w);
             if direct && opts.engine != Engine::Ode {
-                let ode = run::run(
-                    model,
-                    ground,
-                    &RunOptions {
-                        engine: Engine::Ode,
-                        ..opts
-                    },
-                    |_| {},
-                )?;
-                let d = summarise(model, &ode, e, landings, s_record, opts.tank.uplift_width);
-                for row in &mut summary.landings {
-                    if let Some(dr) = d.landings.iter().find(|x| x.n == row.n) {
-                        row.direct_theta_ddot_filtered = Some(dr.theta_ddot_filtered);
-                        row.direct_ratio = dr.ratio;
+                let ode = match model {
+                    Model::Tank(_) => {
+                        let (b, [_, ode, _]) = crate::budget::budget(
+                            model,
+                            ground,
+                            &opts,
+                            Some(&out),
+                            landings,
+                            s_record,
+                        )?;
+                        summary.budget = Some(b);
+                        ode
                     }
+                    _ => run::run(
+                        model,
+                        ground,
+                        &RunOptions {
+                            engine: Engine::Ode,
+                            ..opts
+                        },
+                        |_| {},
+                    )
+                    .ok(),
+                };
+                if let Some(ode) = ode {
+                    let d = summarise(model, &ode, e, landings, s_record, w);
+                    for row in &mut summary.landings {
+                        if let Some(dr) = d.landings.iter().find(|x| x.n == row.n) {
+                            row.direct_theta_ddot_filtered = Some(dr.theta_ddot_filtered);
+                            row.direct_ratio = dr.ratio;
+                        }
+                    }
+                    summary.direct = Some((d.effective_restitution, d.landings_seen));
                 }
-                summary.direct = Some((d.effective_restitution, d.landings_seen));
             }
             Ok((summary, out))
         })
@@ -184,6 +206,7 @@ fn summarise(
         max_uplift: out.report.max_uplift_left.max(out.report.max_uplift_right),
         overturned: out.events.overturned.map(|o| o.t),
         direct: None,
+        budget: None,
     }
 }
 

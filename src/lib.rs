@@ -16,6 +16,7 @@
 
 pub mod analytic;
 pub mod atomic;
+pub mod budget;
 pub mod deamplify;
 pub mod error;
 pub mod events;
@@ -28,6 +29,7 @@ pub mod mechanism;
 pub mod model;
 pub mod ode;
 pub mod overturn;
+pub mod paper;
 pub mod planar;
 pub mod probe;
 pub mod recording;

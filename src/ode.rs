@@ -344,7 +344,7 @@ impl System<'_> {
         let d = self.dynamics(phase, t, &y);
         let z = self.ground.accel(t);
         let [ul, ur] = self.rim_heights(&pos);
-        let (x1, _) = planar::spring(self.m, &pos, &vel).unwrap_or((0.0, 0.0));
+        let (x1, x1d) = planar::spring(self.m, &pos, &vel).unwrap_or((0.0, 0.0));
         Sample {
             t,
             ground_accel: z,
@@ -354,6 +354,7 @@ impl System<'_> {
             uplift_left: ul.max(0.0),
             uplift_right: ur.max(0.0),
             bulging_disp: x1,
+            bulging_vel: x1d,
             bulging_abs_accel: self.oscillator_accel(&pos, &vel, &d.acc) + z,
             base_shear: d.shear,
             reaction: d.reaction(),

@@ -104,6 +104,8 @@ pub struct Series {
     pub uplift_right: Vec<f64>,
     /// Bulging (spring) displacement `x_1`, m.
     pub bulging_disp: Vec<f64>,
+    /// Its rate `x_1'`, m/s.
+    pub bulging_vel: Vec<f64>,
     /// Absolute horizontal acceleration of the bulging mass `x_1'' + z_H''`, m/s^2.
     pub bulging_abs_accel: Vec<f64>,
     /// Base shear (horizontal force of the foundation on the structure), N.
@@ -137,6 +139,8 @@ pub struct Sample {
     pub uplift_right: f64,
     /// Spring displacement, m.
     pub bulging_disp: f64,
+    /// Its rate, m/s.
+    pub bulging_vel: f64,
     /// Absolute horizontal acceleration of the oscillator, m/s^2.
     pub bulging_abs_accel: f64,
     /// Horizontal contact force on the body, N.
@@ -167,6 +171,7 @@ impl Series {
             uplift_left: v(),
             uplift_right: v(),
             bulging_disp: v(),
+            bulging_vel: v(),
             bulging_abs_accel: v(),
             base_shear: v(),
             reaction: v(),
@@ -188,6 +193,7 @@ impl Series {
         self.uplift_left.push(x.uplift_left);
         self.uplift_right.push(x.uplift_right);
         self.bulging_disp.push(x.bulging_disp);
+        self.bulging_vel.push(x.bulging_vel);
         self.bulging_abs_accel.push(x.bulging_abs_accel);
         self.base_shear.push(x.base_shear);
         self.reaction.push(x.reaction);

@@ -21,6 +21,8 @@ pub enum Engine {
     Rapier,
     /// The direct integrator ([`crate::ode`]).
     Ode,
+    /// The paper's own equations, Eq. (6)-(7), integrated ([`crate::paper`]; tank models).
+    Paper,
 }
 
 /// Everything that selects a run besides the model and the ground motion.
@@ -83,6 +85,12 @@ pub enum RunError {
     /// The end time is not positive.
     #[error("the end time must be positive, got {0} s")]
     End(f64),
+    /// The paper's equations are those of a tank.
+    #[error("--engine paper integrates the paper's tank equations (Eq. 6-7): {0} is a {1} model; use --engine rapier or ode")]
+    PaperNeedsTank(String, &'static str),
+    /// The paper-equation integration failed.
+    #[error(transparent)]
+    Paper(#[from] crate::paper::PaperError),
 }
 
 /// The outcome of one run.
@@ -100,6 +108,9 @@ pub struct Outcome {
     pub max_slip: Option<f64>,
     /// Steps taken (Rapier) or samples written (direct integration).
     pub steps: usize,
+    /// The paper engine: the instant Eq. (8)'s overturning moment first exceeded its
+    /// restoring moment while anchored (the paper's onset criterion), and the edge it lifts.
+    pub onset_eq8: Option<crate::events::Onset>,
 }
 
 impl Outcome {
@@ -153,6 +164,7 @@ pub fn run(
         return Err(RunError::End(opts.end));
     }
     let mech = mechanism(model, opts)?;
+    let mut onset_eq8 = None;
     let (mut series, events, max_slip, steps) = match opts.engine {
         Engine::Rapier => {
             let r = sim::run(&mech, ground, &opts.sim, opts.init, opts.end, progress)?;
@@ -160,6 +172,38 @@ pub fn run(
         }
         Engine::Ode => {
             let r = ode::simulate(&mech, ground, opts.init, opts.end, &ode_settings(opts))?;
+            let n = r.series.len();
+            (r.series, r.events, None, n)
+        }
+        Engine::Paper => {
+            let Model::Tank(t) = model else {
+                return Err(RunError::PaperNeedsTank(
+                    model.name().to_string(),
+                    model.kind(),
+                ));
+            };
+            let p =
+                crate::paper::PaperTank::from_tank(t, opts.tank.uplift_width).ok_or_else(|| {
+                    RunError::UpliftWidth {
+                        width: opts.tank.uplift_width,
+                        tabulated: format!("{:?}", t.width_ratios()),
+                    }
+                })?;
+            let r = crate::paper::simulate(
+                &p,
+                ground,
+                opts.end,
+                &crate::paper::PaperSettings {
+                    output_dt: opts.sim.dt,
+                    tol: crate::integrate::Tolerances::default(),
+                    restitution: opts.sim.restitution,
+                },
+            )?;
+            onset_eq8 = r.onset_eq8.map(|(t, edge)| crate::events::Onset {
+                t,
+                edge,
+                pivot: edge.other(),
+            });
             let n = r.series.len();
             (r.series, r.events, None, n)
         }
@@ -179,5 +223,6 @@ pub fn run(
         report,
         max_slip,
         steps,
+        onset_eq8,
     })
 }

@@ -133,7 +133,8 @@ impl From<CsvUnit> for AccelUnit {
 /// Arguments of the engine and the analogue.
 #[derive(Debug, Clone, clap::Args)]
 pub struct EngineArgs {
-    /// Engine: the Rapier scene or the direct integration (independent of Rapier).
+    /// Engine: the Rapier scene, the direct integration of the same analogue (independent of
+    /// Rapier), or the paper's own equations of motion, Eq. (6)-(7), integrated (tanks).
     #[arg(long, value_enum, default_value_t = EngineArg::Rapier)]
     pub engine: EngineArg,
     /// Ratio of uplift width to diameter selecting the tank's effective masses (tabulated
@@ -212,8 +213,10 @@ pub struct EngineArgs {
 pub enum EngineArg {
     /// rapier3d (f64).
     Rapier,
-    /// Direct integration (Dormand-Prince with event detection).
+    /// Direct integration of the analogue (Dormand-Prince with event detection).
     Ode,
+    /// The paper's own equations, Eq. (6)-(7), integrated (tank models).
+    Paper,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -321,13 +324,19 @@ pub fn ground_motion(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
     ))
 }
 
+/// The library's engine of an engine argument.
+pub fn engine(e: EngineArg) -> Engine {
+    match e {
+        EngineArg::Rapier => Engine::Rapier,
+        EngineArg::Ode => Engine::Ode,
+        EngineArg::Paper => Engine::Paper,
+    }
+}
+
 /// Builds the run options from the arguments.
 pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> {
     let mut o = RunOptions {
-        engine: match e.engine {
-            EngineArg::Rapier => Engine::Rapier,
-            EngineArg::Ode => Engine::Ode,
-        },
+        engine: engine(e.engine),
         ..RunOptions::default()
     };
     o.tank.uplift_width = e.uplift_width;

@@ -30,7 +30,8 @@ pub struct Args {
     /// Restitution coefficients of the landings (Newton's impact law), comma-separated.
     #[arg(long, value_name = "LIST", default_value = "0,0.3,0.5,0.7,0.9,1.0")]
     pub restitution: String,
-    /// Leave out the direct integration that runs beside each Rapier run.
+    /// Leave out the direct integration that runs beside each Rapier run, and the error
+    /// budget (which adds the paper's own equations, Eq. 6-7).
     #[arg(long)]
     pub no_direct: bool,
     /// Landings reported per run.
@@ -194,6 +195,16 @@ pub fn run(args: Args) -> Result<u8> {
             );
         }
         println!("  {}", deamplify::verdict(r));
+        if let Some(b) = &r.budget {
+            println!("{}", indent(&b.table()));
+        }
     }
     Ok(0)
+}
+
+fn indent(text: &str) -> String {
+    text.lines()
+        .map(|l| format!("  {l}"))
+        .collect::<Vec<_>>()
+        .join("\n")
 }

@@ -53,10 +53,18 @@ pub struct Args {
     /// Sample rate of the series in the recording, Hz.
     #[arg(long, value_name = "HZ", default_value_t = 500.0)]
     pub rrd_hz: f64,
-    /// Also run the direct integration and put it in the recording beside the Rapier run
-    /// (under compare/ode/...).
+    /// Also run these engines and put them in the recording beside the main run (under
+    /// compare/<engine>/...): ode (the analogue by direct integration), paper (Eq. 6-7,
+    /// tanks), rapier.
+    #[arg(long, value_name = "ENGINE,...", value_delimiter = ',', value_enum)]
+    pub compare: Vec<super::args::EngineArg>,
+    /// The same as --compare ode.
     #[arg(long)]
     pub compare_ode: bool,
+    /// Leave out the error budget (tank models: Eq. 16 -> Eq. 6-7 -> the analogue, direct
+    /// and in Rapier, landing by landing), which runs the other two engines.
+    #[arg(long)]
+    pub no_budget: bool,
     /// Draw edge uplift and the filtered angular acceleration with the estimates to this PNG.
     #[arg(long, value_name = "FILE")]
     pub png: Option<PathBuf>,
@@ -132,20 +140,79 @@ pub fn run(args: Args) -> Result<u8> {
             &out,
         )?;
     }
+    // The other engines: those to compare in the recording, and those of the error budget.
+    let mut wanted: Vec<Engine> = args
+        .compare
+        .iter()
+        .map(|e| super::args::engine(*e))
+        .collect();
+    if args.compare_ode {
+        wanted.push(Engine::Ode);
+    }
+    let tank = matches!(model, Model::Tank(_));
+    let budget_wanted = tank && !args.no_budget && out.rocked();
+    if budget_wanted {
+        wanted.extend([Engine::Paper, Engine::Ode, Engine::Rapier]);
+    }
+    // An engine beside the main run that cannot run this case (e.g. the direct integration
+    // of a base that slides) is left out with its reason, not fatal.
+    let mut others: Vec<(Engine, Result<Outcome, String>)> = Vec::new();
+    for e in wanted {
+        if e == opts.engine || others.iter().any(|(x, _)| *x == e) {
+            continue;
+        }
+        let o = run::run(&model, &ground, &RunOptions { engine: e, ..opts }, |_| {})
+            .map_err(|err| format!("{}: {err}", engine_name(e)));
+        others.push((e, o));
+    }
+    let outcome_of = |e: Engine| -> Option<&Outcome> {
+        if e == opts.engine {
+            Some(&out)
+        } else {
+            others
+                .iter()
+                .find(|(x, _)| *x == e)
+                .and_then(|(_, o)| o.as_ref().ok())
+        }
+    };
+    let failures: Vec<&String> = others
+        .iter()
+        .filter_map(|(_, o)| o.as_ref().err())
+        .collect();
+    let budget = if budget_wanted {
+        let Model::Tank(t) = &model else {
+            unreachable!()
+        };
+        let params = tankrock::analytic::Parameters::from_tank(t, opts.tank.uplift_width, true)
+            .context("the uplift width is not tabulated")?;
+        let s_record = match &ground {
+            GroundMotion::Record(r) => Some(tankrock::spectrum::s_ratio(
+                r,
+                t.bulging.period,
+                t.bulging.damping,
+            )?),
+            _ => None,
+        };
+        outcome_of(Engine::Paper).map(|paper| {
+            let mut b = tankrock::budget::from_runs(
+                &params,
+                paper,
+                outcome_of(Engine::Ode),
+                outcome_of(Engine::Rapier),
+                6,
+                s_record,
+                opts.sim.restitution,
+            );
+            b.missing = failures.iter().map(|f| f.to_string()).collect();
+            b
+        })
+    } else {
+        None
+    };
     if let Some(rrd) = &args.rrd {
         if !(args.rrd_hz.is_finite() && args.rrd_hz > 0.0) {
             anyhow::bail!("--rrd-hz must be positive, got {}", args.rrd_hz);
         }
-        let ode_out = if args.compare_ode {
-            let mut o = opts;
-            o.engine = Engine::Ode;
-            Some(
-                run::run(&model, &ground, &o, |_| {})
-                    .context("the direct integration for --compare-ode")?,
-            )
-        } else {
-            None
-        };
         let max_theta = out.series.theta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let k = args
             .exaggeration
@@ -153,9 +220,26 @@ pub fn run(args: Args) -> Result<u8> {
         if !(k.is_finite() && k > 0.0) {
             anyhow::bail!("--exaggeration must be positive, got {k}");
         }
-        let mut compare = Vec::new();
-        if let Some(o) = &ode_out {
-            compare.push(("ode".to_string(), o));
+        let mut compare: Vec<(String, &Outcome)> = Vec::new();
+        for e in args
+            .compare
+            .iter()
+            .map(|e| super::args::engine(*e))
+            .chain(args.compare_ode.then_some(Engine::Ode))
+        {
+            if e != opts.engine && !compare.iter().any(|(n, _)| n == engine_name(e)) {
+                match outcome_of(e) {
+                    Some(o) => compare.push((engine_name(e).to_string(), o)),
+                    None => eprintln!(
+                        "warning: --compare {}: left out of the recording ({})",
+                        engine_name(e),
+                        failures
+                            .iter()
+                            .find(|f| f.starts_with(engine_name(e)))
+                            .map_or("it did not run", |f| f.as_str())
+                    ),
+                }
+            }
         }
         tankrock::recording::write(
             rrd,
@@ -174,14 +258,28 @@ pub fn run(args: Args) -> Result<u8> {
         )?;
     }
     if args.json {
-        println!("{}", json_summary(&model, &ground, &opts, &out));
+        let mut j = json_summary(&model, &ground, &opts, &out);
+        j["budget"] = serde_json::to_value(&budget).unwrap_or(serde_json::Value::Null);
+        println!("{j}");
     } else {
         print!(
             "{}",
             human_summary(&args.model, &model, &ground, &opts, &out)
         );
+        if let Some(b) = &budget {
+            println!("\n{}", b.table());
+        }
     }
     Ok(0)
+}
+
+/// The name of an engine in recordings and messages.
+fn engine_name(e: Engine) -> &'static str {
+    match e {
+        Engine::Rapier => "rapier",
+        Engine::Ode => "ode",
+        Engine::Paper => "paper",
+    }
 }
 
 fn json_summary(
@@ -198,6 +296,7 @@ fn json_summary(
         "message": if out.rocked() { serde_json::Value::Null } else { json!(no_uplift_message(opts, out)) },
         "onset": ev.onset.map(|o| json!({"t": o.t, "edge": o.edge, "pivot": o.pivot})),
         "uplifts": ev.uplifts,
+        "onset_eq8": out.onset_eq8.map(|o| json!({"t": o.t, "edge": o.edge})),
         "landings": ev.landings.iter().map(|l| json!({
             "t": l.t, "edge": l.edge, "omega_before": l.omega_before, "omega_after": l.omega_after,
             "omega_settled": l.omega_settled, "bounces": l.bounces, "restitution": l.restitution(),
@@ -269,6 +368,13 @@ fn human_summary(
             };
             let _ = writeln!(w, "engine: direct integration (Dormand-Prince 5(4), events), landing rule {rule}, output every {} s", opts.sim.dt);
         }
+        Engine::Paper => {
+            let _ = writeln!(
+                w,
+                "engine: the paper's Eq. (6)-(7) integrated as printed (+ the bulging damping c x1'), landings theta'+ = -e theta'- (e = {}), output every {} s",
+                opts.sim.restitution, opts.sim.dt
+            );
+        }
     }
     let _ = writeln!(w, "ground: {}", ground.describe());
     let _ = writeln!(
@@ -315,6 +421,14 @@ fn human_summary(
                 o.pivot.name()
             );
         }
+    }
+    if let Some(o) = out.onset_eq8 {
+        let _ = writeln!(
+            w,
+            "Eq. (8) OM > RM (shell and roof only) first at t = {:.4} s, the {} edge (the paper's onset criterion)",
+            o.t,
+            o.edge.name()
+        );
     }
     let _ = writeln!(
         w,
@@ -416,12 +530,12 @@ pub fn write_csv(path: &Path, out: &Outcome) -> Result<()> {
         let mut w = std::io::BufWriter::new(f);
         writeln!(
             w,
-            "t_s,ground_accel_mps2,theta_rad,omega_radps,theta_ddot_radps2,theta_ddot_smooth_radps2,theta_ddot_filtered_radps2,uplift_left_m,uplift_right_m,bulging_disp_m,bulging_abs_accel_mps2,base_shear_N,reaction_N,support_code,s_ratio,estimate_radps2,estimate_model_radps2"
+            "t_s,ground_accel_mps2,theta_rad,omega_radps,theta_ddot_radps2,theta_ddot_smooth_radps2,theta_ddot_filtered_radps2,uplift_left_m,uplift_right_m,bulging_disp_m,bulging_vel_mps,bulging_abs_accel_mps2,base_shear_N,reaction_N,contact_left_N,contact_right_N,support_code,s_ratio,estimate_radps2,estimate_model_radps2"
         )?;
         for i in 0..s.len() {
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 s.t[i],
                 s.ground_accel[i],
                 s.theta[i],
@@ -432,9 +546,12 @@ pub fn write_csv(path: &Path, out: &Outcome) -> Result<()> {
                 s.uplift_left[i],
                 s.uplift_right[i],
                 s.bulging_disp[i],
+                s.bulging_vel[i],
                 s.bulging_abs_accel[i],
                 s.base_shear[i],
                 s.reaction[i],
+                s.contact_left[i],
+                s.contact_right[i],
                 s.support[i].code(),
                 r.s_ratio[i],
                 r.estimate[i],

@@ -668,7 +668,7 @@ impl Scene {
         let osc_vx = self.osc_vx();
         let osc_acc = (osc_vx - self.prev_osc_vx) / dt + if ground_frame { z } else { 0.0 };
         self.prev_osc_vx = osc_vx;
-        let (x1, _) = self.spring_state().unwrap_or((0.0, 0.0));
+        let (x1, x1d) = self.spring_state().unwrap_or((0.0, 0.0));
         let c = self.contact;
         // Base shear from the momentum balance of the moving bodies over the step (the
         // friction impulse of Rapier's one-per-manifold friction is not reported): the change
@@ -697,6 +697,7 @@ impl Scene {
             uplift_left,
             uplift_right,
             bulging_disp: x1,
+            bulging_vel: x1d,
             bulging_abs_accel: osc_acc,
             base_shear: shear,
             reaction: c.force_y,
@@ -874,6 +875,7 @@ pub fn run(
         uplift_left: l.y,
         uplift_right: r.y,
         bulging_disp: init.q,
+        bulging_vel: init.q_dot,
         bulging_abs_accel: 0.0,
         base_shear: 0.0,
         reaction: mech.total_weight() * ground.gravity_scale(0.0),

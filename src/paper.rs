@@ -1,0 +1,653 @@
+//! Direct integration of the paper's own equations of motion of the rocking tank, Eq. (6)
+//! and (7), exactly as printed, with the base shear and reaction of Eq. (9a)/(9b).
+//!
+//! # The equations (pivot on the left edge, `theta >= 0`)
+//!
+//! ```text
+//! m_b x1'' - m_rb R_rb cos(a_rb) theta'' + m_b g sin(theta) - m_rb (x1 + R_rb sin(a_rb)) theta'^2
+//!     + k x1 + c x1' + m_b z'' cos(theta) = 0                                           (6)
+//! J(x1) theta'' - m_b x1'' R_b cos(a_b) + 2 m_rb x1' theta' (x1 + R_rb sin(a_rb))
+//!     + g sum_i m_i R_i sin(a_i - theta)
+//!     - [m_b {R_b cos(a_b - theta) + x1 sin(theta)}] z''
+//!     - sum_(i excited) m_i R_i cos(a_i - theta) z'' = 0                                (7)
+//! J(x1) = m_rb (x1^2 + 2 x1 R_rb sin(a_rb)) + sum_i (I_i + m_i R_i^2)
+//! ```
+//!
+//! over the rocking parts `i` = roof, shell, the uplifted part of the bottom plate and the
+//! rocking fluid `m_r` (which is not excited: Eq. 7 has no `m_r z''` term). The mass matrix
+//! `[[m_b, -m_rb R_rb cos(a_rb)], [-m_b R_b cos(a_b), J]]` is not symmetric (no rigid-body
+//! mechanism has it): each evaluation is a 2 x 2 linear solve. `R_i sin(a_i) = D/2` and
+//! `R_i cos(a_i) = H_i` from the model's heights (the paper's own assumption after Eq. 14);
+//! the uplifted bottom plate is the circular segment of the uplift width at the lifted edge
+//! (its mass the plate's share by area, its centre of gravity at `D/2 + d` from the pivot on
+//! the bottom, `d` the segment's centroid distance, its inertia integrated over it).
+//!
+//! Added to the printed Eq. (6): the bulging damping `c x1'`, `c = 2 h_b sqrt(k m_b)`. The
+//! paper leaves it out of the equation on purpose ("the damping effects ... are naturally
+//! included by giving the response ... by response acceleration spectra"); its closed form
+//! takes `S` with `h_b`, so the integration needs it to be the same system.
+//!
+//! # Phases and events
+//! - Before uplift the tank is anchored: Eq. (17) with the same damping,
+//!   `m_b (x1'' + z'') + c x1' + k x1 = 0`. It lifts on an edge when Eq. (7), solved with
+//!   Eq. (6) at `theta = theta' = 0`, drives `theta''` away from the ground (the equations'
+//!   own moment balance, the rocking fluid's weight included). The instant at which Eq. (8)'s
+//!   `OM = m_b H_b (x1'' + z'') + (m_rf H_rf + m_sh H_sh) z''` first exceeds its
+//!   `RM = (m_rf + m_sh) D g / 2` (shell and roof only) is reported beside it
+//!   ([`PaperRun::onset_eq8`]): the two differ, and the paper uses the second.
+//! - Pivoting on the right edge is the mirror image (`theta, x1, z'' -> -theta, -x1, -z''`).
+//! - Landing (`theta` back to zero): the restitution rule on `theta'`, `theta'+ = -e theta'-`,
+//!   with `x1'` continuous. Note: Newton's impact law needs a symmetric mass matrix to be
+//!   consistent (the impulse `J^T P` and the velocity jump `M^-1 J^T P` come from one kinetic
+//!   energy); Eq. (6)-(7) have none, so the rebound rule is the only law they take. A rebound
+//!   shorter than [`crate::impact::REST_TIME`] ends the sequence at its accumulation point,
+//!   as in the other engines.
+//! - Overturning: the gravity moment `g sum_i m_i R_i sin(a_i - theta)` changes sign.
+//!
+//! The state is `(theta, theta', x1, x1')` with `x1` measured along the tank's tilted axis
+//! (the paper's coordinate); the probes report `x1` as the bulging displacement and
+//! `x1'' + z''` as its absolute acceleration (the paper's Eq. 10 and 18 quantity).
+
+use crate::events::{EventLog, Events};
+use crate::excitation::GroundMotion;
+use crate::impact::{REST_SPEED, REST_TIME};
+use crate::integrate::{self, Tolerances};
+use crate::model::TankModel;
+use crate::probe::{Edge, Sample, Series, Support};
+
+/// One rocking part of Eq. (7): mass, horizontal distance of its CG from the pivot
+/// `R sin(a)`, height `R cos(a)`, inertia about its own CG, and whether it feels `z''`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Part {
+    /// Name (for reports).
+    pub name: &'static str,
+    /// Mass `m_i`, kg.
+    pub mass: f64,
+    /// `R_i sin(a_i)`, m.
+    pub a: f64,
+    /// `R_i cos(a_i)`, m.
+    pub h: f64,
+    /// `I_i`, kg m^2.
+    pub inertia: f64,
+    /// Felt by the ground acceleration in Eq. (7).
+    pub excited: bool,
+}
+
+/// The coefficients of Eq. (6), (7), (9a) and (9b) for one tank and uplift width.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PaperTank {
+    /// Diameter `D`, m.
+    pub d: f64,
+    /// `g`, m/s^2.
+    pub g: f64,
+    /// `m_b`, kg.
+    pub m_b: f64,
+    /// `R_b sin(a_b)` (= D/2), m.
+    pub a_b: f64,
+    /// `R_b cos(a_b)` (= H_b), m.
+    pub h_b: f64,
+    /// `m_rb`, kg.
+    pub m_rb: f64,
+    /// `R_rb sin(a_rb)` (= D/2), m.
+    pub a_rb: f64,
+    /// `R_rb cos(a_rb)` (= H_rb), m.
+    pub h_rb: f64,
+    /// Spring `k = 4 pi^2 m_b / T_b^2`, N/m.
+    pub k: f64,
+    /// Damping `c = 2 h_b sqrt(k m_b)`, N s/m.
+    pub c: f64,
+    /// Roof, shell, uplifted bottom plate and rocking fluid.
+    pub parts: Vec<Part>,
+    /// Mass of the bottom plate that stays down, `m_bpNUL`, kg.
+    pub m_bp_nul: f64,
+    /// Mass of the fluid `m_l`, kg.
+    pub m_l: f64,
+    /// Roof + shell mass (Eq. 8's restoring moment), kg.
+    pub m_rf_sh: f64,
+    /// Keep the `m_rb x1^2` inertia of Eq. (7) (as printed; Section 4 drops it).
+    pub x1_squared: bool,
+    /// `m_rf H_rf + m_sh H_sh` (Eq. 8's overturning moment), kg m.
+    pub mh_rf_sh: f64,
+}
+
+/// The uplifted circular segment of a disc of diameter `d` over the width `w` at its rim:
+/// (area fraction of the disc, distance of its centroid from the disc's centre, its second
+/// moment of area about the axis through its centroid parallel to the chord, per unit area).
+pub fn segment(d: f64, w: f64) -> (f64, f64, f64) {
+    let r = d / 2.0;
+    let phi = 2.0 * ((r - w) / r).acos();
+    let area = 0.5 * r * r * (phi - phi.sin());
+    let centroid = 4.0 * r * (phi / 2.0).sin().powi(3) / (3.0 * (phi - phi.sin()));
+    // Second moment about the chord-parallel axis through the centre: with x = r cos(p)
+    // (distance from the centre along the excitation direction) and the chord 2 r sin(p),
+    // int x^2 2 r sin(p) dx = 2 r^4 int_0^p0 cos^2 sin^2 dp = 2 r^4 (p0/8 - sin(4 p0)/32).
+    let p0 = ((r - w) / r).acos();
+    let i_centre = 2.0 * r.powi(4) * (p0 / 8.0 - (4.0 * p0).sin() / 32.0);
+    let i_own = i_centre / area - centroid * centroid;
+    (area / (std::f64::consts::PI * r * r), centroid, i_own)
+}
+
+impl PaperTank {
+    /// The coefficients of `tank` at the tabulated uplift width `width_ratio`; `None` if it is
+    /// not tabulated.
+    pub fn from_tank(tank: &TankModel, width_ratio: f64) -> Option<Self> {
+        let case = tank.uplift_case(width_ratio)?;
+        let d = tank.diameter;
+        let half = d / 2.0;
+        let b = &tank.bulging;
+        let k = b.stiffness();
+        let (frac, centroid, i_seg) = segment(d, width_ratio * d);
+        let m_ul = tank.bottom_mass * frac;
+        let mut parts = vec![
+            Part {
+                name: "shell",
+                mass: tank.shell.mass,
+                a: half,
+                h: tank.shell.height,
+                inertia: tank.shell.inertia,
+                excited: true,
+            },
+            Part {
+                name: "uplifted bottom plate",
+                mass: m_ul,
+                a: half + centroid,
+                h: 0.0,
+                inertia: m_ul * i_seg,
+                excited: true,
+            },
+            Part {
+                name: "rocking fluid",
+                mass: case.m_r,
+                a: half,
+                h: case.h_r,
+                inertia: case.i_r,
+                excited: false,
+            },
+        ];
+        if let Some(r) = &tank.roof {
+            parts.insert(
+                0,
+                Part {
+                    name: "roof",
+                    mass: r.mass,
+                    a: half,
+                    h: r.height,
+                    inertia: r.inertia,
+                    excited: true,
+                },
+            );
+        }
+        let roof = tank
+            .roof
+            .map_or((0.0, 0.0), |r| (r.mass, r.mass * r.height));
+        Some(PaperTank {
+            d,
+            g: tank.g,
+            m_b: b.mass,
+            a_b: half,
+            h_b: b.height,
+            m_rb: case.m_rb,
+            a_rb: half,
+            h_rb: case.h_rb,
+            k,
+            c: 2.0 * b.damping * (k * b.mass).sqrt(),
+            parts,
+            m_bp_nul: tank.bottom_mass - m_ul,
+            m_l: tank.fluid_mass,
+            m_rf_sh: tank.shell.mass + roof.0,
+            mh_rf_sh: tank.shell.mass * tank.shell.height + roof.1,
+            x1_squared: true,
+        })
+    }
+
+    /// The same equations in the limit Section 4 takes before Eq. (13)-(14), for terms that
+    /// do not vanish at `theta = theta' = 0`, `x1' = 0`: the uplifted bottom plate left out
+    /// ("its contribution ... is negligible") and the `m_rb x1^2` inertia dropped ("`x1` is
+    /// relatively small comparing to the diameter").
+    pub fn closed_form_limit(&self) -> PaperTank {
+        let mut p = self.clone();
+        p.parts.retain(|q| q.name != "uplifted bottom plate");
+        p.x1_squared = false;
+        p
+    }
+
+    /// `J(x1)` of Eq. (7), kg m^2.
+    pub fn inertia(&self, x1: f64) -> f64 {
+        let sq = if self.x1_squared { x1 * x1 } else { 0.0 };
+        self.m_rb * (sq + 2.0 * x1 * self.a_rb)
+            + self
+                .parts
+                .iter()
+                .map(|p| p.inertia + p.mass * (p.a * p.a + p.h * p.h))
+                .sum::<f64>()
+    }
+
+    /// The gravity moment `g sum_i m_i R_i sin(a_i - theta)` of Eq. (7) at `g`, N m
+    /// (restoring while positive).
+    pub fn gravity_moment(&self, g: f64, theta: f64) -> f64 {
+        let (s, c) = theta.sin_cos();
+        g * self
+            .parts
+            .iter()
+            .map(|p| p.mass * (p.a * c - p.h * s))
+            .sum::<f64>()
+    }
+
+    /// Solves Eq. (6) and (7) for `(theta'', x1'')` at the state `(theta, theta', x1, x1')`
+    /// (left pivot) with gravity `g` and ground acceleration `z`.
+    pub fn accelerations(&self, g: f64, z: f64, y: &[f64; 4]) -> (f64, f64) {
+        let (th, w, x1, x1d) = (y[0], y[1], y[2], y[3]);
+        let (s, c) = th.sin_cos();
+        // Right-hand sides: everything but the x1'' and theta'' terms, moved across.
+        let f6 = -self.m_b * g * s + self.m_rb * (x1 + self.a_rb) * w * w
+            - self.k * x1
+            - self.c * x1d
+            - self.m_b * z * c;
+        let excitation: f64 = self
+            .parts
+            .iter()
+            .filter(|p| p.excited)
+            .map(|p| p.mass * (p.h * c + p.a * s))
+            .sum();
+        let f7 = -2.0 * self.m_rb * x1d * w * (x1 + self.a_rb) - self.gravity_moment(g, th)
+            + self.m_b * (self.h_b * c + self.a_b * s + x1 * s) * z
+            + excitation * z;
+        // [m_b, -m_rb h_rb; -m_b h_b, J] (x1'', theta'') = (f6, f7)
+        let (a11, a12, a21, a22) = (
+            self.m_b,
+            -self.m_rb * self.h_rb,
+            -self.m_b * self.h_b,
+            self.inertia(x1),
+        );
+        let det = a11 * a22 - a12 * a21;
+        let x1dd = (f6 * a22 - a12 * f7) / det;
+        let thdd = (a11 * f7 - a21 * f6) / det;
+        (thdd, x1dd)
+    }
+
+    /// Eq. (9a) and (9b) as printed: base shear `R_X` and reaction `R_Y` (left pivot), N.
+    #[allow(clippy::too_many_arguments)]
+    pub fn forces(&self, g: f64, z: f64, y: &[f64; 4], thdd: f64, x1dd: f64) -> (f64, f64) {
+        let (th, w, x1, x1d) = (y[0], y[1], y[2], y[3]);
+        let (s, c) = th.sin_cos();
+        let (s2, c2) = (2.0 * th).sin_cos();
+        let r_rb = self.a_rb.hypot(self.h_rb);
+        let a_rb = self.a_rb.atan2(self.h_rb);
+        let (sp, cp) = (a_rb + th).sin_cos();
+        let m_dead = self.m_rf_sh
+            + self
+                .parts
+                .iter()
+                .filter(|p| p.name == "uplifted bottom plate")
+                .map(|p| p.mass)
+                .sum::<f64>()
+            + self.m_bp_nul;
+        let mrc: f64 = self.parts.iter().map(|p| p.mass * p.h).sum();
+        let mrs: f64 = self.parts.iter().map(|p| p.mass * p.a).sum();
+        let rx = self.m_b * g * s2 - self.m_rb * r_rb * w * w * sp - self.m_rb * r_rb * thdd * cp
+            + self.m_b * z * c2
+            + self.m_b * x1dd * c
+            + m_dead * (g * s2 + z * c2)
+            + self.m_rb * (2.0 * x1d * w * s + x1 * thdd * s - x1 * w * w * c)
+            - mrc * (thdd * c + w * w * s)
+            + mrs * (thdd * s - w * w * c);
+        let ry = self.m_b * g * c2 - self.m_rb * r_rb * w * w * cp + self.m_rb * r_rb * thdd * sp
+            - self.m_b * z * s2
+            - self.m_b * x1dd * s
+            + m_dead * (g * c2 - z * s2)
+            + self.m_rb * (2.0 * x1d * w * c + x1 * thdd * c + x1 * w * w * s)
+            + mrc * (thdd * s - w * w * c)
+            + mrs * (thdd * c + w * w * s)
+            + (self.m_l - self.m_b) * g;
+        (rx, ry)
+    }
+}
+
+/// Settings of the paper-equation integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperSettings {
+    /// Output sample interval, s.
+    pub output_dt: f64,
+    /// Integrator tolerances.
+    pub tol: Tolerances,
+    /// Restitution of the landings, `theta'+ = -e theta'-`.
+    pub restitution: f64,
+}
+
+/// The result of a paper-equation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperRun {
+    /// Sampled probes.
+    pub series: Series,
+    /// Events.
+    pub events: Events,
+    /// The instant Eq. (8)'s OM first exceeded its RM while anchored, and the edge that
+    /// would lift, if it did.
+    pub onset_eq8: Option<(f64, Edge)>,
+}
+
+/// An error of the paper-equation integration.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PaperError {
+    /// The integrator failed.
+    #[error("the integration of Eq. (6)-(7) failed at t = {t:.6} s ({what})")]
+    Integration {
+        /// Time, s.
+        t: f64,
+        /// What.
+        what: &'static str,
+    },
+}
+
+impl From<integrate::Failure> for PaperError {
+    fn from(f: integrate::Failure) -> Self {
+        match f {
+            integrate::Failure::NotFinite { t } => PaperError::Integration {
+                t,
+                what: "the state became NaN or infinite",
+            },
+            integrate::Failure::StepTooSmall { t } => PaperError::Integration {
+                t,
+                what: "the step fell below 1e-12 s",
+            },
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Phase {
+    /// Anchored (Eq. 17); no lift before `until` (the end of a rebound sequence).
+    Anchored { until: f64 },
+    /// Pivoting on an edge (the right one mirrored).
+    Pivot(Edge),
+}
+
+impl Phase {
+    fn touching(self) -> [bool; 2] {
+        match self {
+            Phase::Anchored { .. } => [true, true],
+            Phase::Pivot(Edge::Left) => [true, false],
+            Phase::Pivot(Edge::Right) => [false, true],
+        }
+    }
+}
+
+/// The mirror sign of a pivot: the right edge's equations are the left's with `theta`, `x1`
+/// and `z''` negated.
+fn side(e: Edge) -> f64 {
+    match e {
+        Edge::Left => 1.0,
+        Edge::Right => -1.0,
+    }
+}
+
+struct System<'a> {
+    p: &'a PaperTank,
+    ground: &'a GroundMotion,
+}
+
+impl System<'_> {
+    fn g(&self, t: f64) -> f64 {
+        self.p.g * self.ground.gravity_scale(t)
+    }
+
+    /// `(theta'', x1'')` in the phase (state in global signs).
+    fn accel(&self, phase: Phase, t: f64, y: &[f64; 4]) -> (f64, f64) {
+        let z = self.ground.accel(t);
+        match phase {
+            Phase::Anchored { .. } => {
+                let x1dd = -(self.p.k * y[2] + self.p.c * y[3]) / self.p.m_b - z;
+                (0.0, x1dd)
+            }
+            Phase::Pivot(e) => {
+                let s = side(e);
+                let ym = [s * y[0], s * y[1], s * y[2], s * y[3]];
+                let (thdd, x1dd) = self.p.accelerations(self.g(t), s * z, &ym);
+                (s * thdd, s * x1dd)
+            }
+        }
+    }
+
+    /// `theta''` that pivoting on `edge` would have now from rest (positive: lifts).
+    fn lift(&self, edge: Edge, t: f64, y: &[f64; 4]) -> f64 {
+        let s = side(edge);
+        let ym = [0.0, 0.0, s * y[2], s * y[3]];
+        self.p
+            .accelerations(self.g(t), s * self.ground.accel(t), &ym)
+            .0
+    }
+
+    fn deriv(&self, phase: Phase, t: f64, y: &[f64; 4]) -> [f64; 4] {
+        let (thdd, x1dd) = self.accel(phase, t, y);
+        match phase {
+            Phase::Anchored { .. } => [0.0, 0.0, y[3], x1dd],
+            Phase::Pivot(_) => [y[1], thdd, y[3], x1dd],
+        }
+    }
+
+    /// Event functions, positive until they fire: anchored (lift on the left, on the right);
+    /// pivoting (landing, overturning).
+    fn events(&self, phase: Phase, t: f64, y: &[f64; 4]) -> [f64; 2] {
+        match phase {
+            Phase::Anchored { until } if t < until => [f64::INFINITY; 2],
+            Phase::Anchored { .. } => [-self.lift(Edge::Left, t, y), -self.lift(Edge::Right, t, y)],
+            Phase::Pivot(e) => {
+                let s = side(e);
+                [s * y[0], self.p.gravity_moment(self.g(t), s * y[0])]
+            }
+        }
+    }
+
+    fn sample(&self, phase: Phase, t: f64, y: &[f64; 4]) -> Sample {
+        let z = self.ground.accel(t);
+        let (thdd, x1dd) = self.accel(phase, t, y);
+        let g = self.g(t);
+        let (s, pivot) = match phase {
+            Phase::Anchored { .. } => (1.0, None),
+            Phase::Pivot(e) => (side(e), Some(e)),
+        };
+        let ym = [s * y[0], s * y[1], s * y[2], s * y[3]];
+        let (rx, ry) = self.p.forces(g, s * z, &ym, s * thdd, s * x1dd);
+        let lift = self.p.d * y[0].abs().sin();
+        let (ul, ur, nl, nr) = match pivot {
+            None => (0.0, 0.0, 0.5 * ry, 0.5 * ry),
+            Some(Edge::Left) => (0.0, lift, ry, 0.0),
+            Some(Edge::Right) => (lift, 0.0, 0.0, ry),
+        };
+        Sample {
+            t,
+            ground_accel: z,
+            theta: y[0],
+            omega: y[1],
+            theta_ddot: thdd,
+            uplift_left: ul,
+            uplift_right: ur,
+            bulging_disp: y[2],
+            bulging_vel: y[3],
+            bulging_abs_accel: x1dd + z,
+            base_shear: s * rx,
+            reaction: ry,
+            contact_left: nl,
+            contact_right: nr,
+            support: Support::from_touching(phase.touching()),
+            slip: 0.0,
+        }
+    }
+}
+
+/// Integrates Eq. (6)-(7) of `p` under `ground` from rest to `t_end` (s).
+pub fn simulate(
+    p: &PaperTank,
+    ground: &GroundMotion,
+    t_end: f64,
+    settings: &PaperSettings,
+) -> Result<PaperRun, PaperError> {
+    let sys = System { p, ground };
+    let dt_out = settings.output_dt;
+    let n_out = (t_end / dt_out).round() as usize;
+    let mut series = Series::with_capacity(n_out + 1);
+    let mut log = EventLog::new([true, true]);
+    let mut phase = Phase::Anchored { until: 0.0 };
+    let mut y = [0.0; 4];
+    let mut t = 0.0;
+    let mut h = settings.tol.max_step.min(1e-4);
+    let mut next_out = 1usize;
+    let mut impulses: Vec<(f64, f64)> = Vec::new();
+    let mut onset_eq8: Option<(f64, Edge)> = None;
+    let breaks: Vec<f64> = ground
+        .breakpoints()
+        .into_iter()
+        .filter(|b| *b > 0.0 && *b < t_end)
+        .collect();
+    series.push(&sys.sample(phase, 0.0, &y));
+    let mut stalls = 0usize;
+    while t < t_end {
+        let now = sys.events(phase, t, &y);
+        let due = match phase {
+            Phase::Anchored { .. } => (0..2).find(|&i| now[i] < 0.0),
+            Phase::Pivot(e) => (now[1] < 0.0)
+                .then_some(1)
+                .or_else(|| (now[0] < 0.0 && side(e) * y[1] < 0.0).then_some(0)),
+        };
+        let stop = match due {
+            Some(i) => integrate::Stop {
+                t,
+                y,
+                event: Some(i),
+                h,
+            },
+            None => {
+                let mut limit = breaks
+                    .iter()
+                    .copied()
+                    .find(|&b| b > t + 1e-14)
+                    .unwrap_or(t_end);
+                if let Phase::Anchored { until } = phase {
+                    if until > t {
+                        limit = limit.min(until);
+                    }
+                }
+                let ph = phase;
+                integrate::advance(
+                    |tt, yy| sys.deriv(ph, tt, yy),
+                    |tt, yy| sys.events(ph, tt, yy),
+                    t,
+                    y,
+                    limit,
+                    h,
+                    &settings.tol,
+                    |step| {
+                        while next_out <= n_out && next_out as f64 * dt_out <= step.t1 + 1e-12 {
+                            let ts = next_out as f64 * dt_out;
+                            let ys = step.eval(ts);
+                            let smp = sys.sample(ph, ts, &ys);
+                            if onset_eq8.is_none() && matches!(ph, Phase::Anchored { .. }) {
+                                // Eq. (8): OM = m_b H_b (x1'' + z'') + (m_rf H_rf + m_sh H_sh) z''.
+                                let om = p.m_b * p.h_b * smp.bulging_abs_accel
+                                    + p.mh_rf_sh * smp.ground_accel;
+                                let rm = p.m_rf_sh * p.d * sys.g(ts) / 2.0;
+                                if om.abs() > rm && rm > 0.0 {
+                                    // OM > 0 (counter-clockwise) tips it onto the left edge:
+                                    // the right edge would lift.
+                                    let e = if om > 0.0 { Edge::Right } else { Edge::Left };
+                                    onset_eq8 = Some((ts, e));
+                                }
+                            }
+                            series.push(&smp);
+                            next_out += 1;
+                        }
+                    },
+                )?
+            }
+        };
+        if stop.t > t + 1e-12 {
+            stalls = 0;
+        } else {
+            stalls += 1;
+            if stalls > 10_000 {
+                return Err(PaperError::Integration {
+                    t,
+                    what: "a rebound sequence that does not end",
+                });
+            }
+        }
+        t = stop.t;
+        h = stop.h;
+        y = stop.y;
+        let Some(event) = stop.event else { continue };
+        match (phase, event) {
+            (Phase::Anchored { .. }, i) => {
+                let pivot = if i == 0 { Edge::Left } else { Edge::Right };
+                phase = Phase::Pivot(pivot);
+                y[0] = 0.0;
+                y[1] = 0.0;
+                log.contact(t, phase.touching(), [0.0, 0.0]);
+            }
+            (Phase::Pivot(e), 0) => {
+                // The lifted edge lands: theta'+ = -e theta'-, x1' continuous.
+                let w_before = y[1];
+                let mut w_after = -settings.restitution * w_before;
+                y[0] = 0.0;
+                let probe = [0.0, w_after, y[2], y[3]];
+                let thdd = sys.accel(phase, t, &probe).0;
+                let flight = if side(e) * thdd < 0.0 {
+                    2.0 * w_after.abs() / thdd.abs()
+                } else {
+                    f64::INFINITY
+                };
+                let mut hold = 0.0;
+                if w_after.abs() * p.d < REST_SPEED || flight < REST_TIME {
+                    if settings.restitution < 1.0 && flight.is_finite() {
+                        hold = flight / (1.0 - settings.restitution);
+                    }
+                    w_after = 0.0;
+                }
+                y[1] = w_after;
+                impulses.push((t, w_after - w_before));
+                log.impact(t, e.other(), w_before, w_after);
+                if w_after == 0.0 {
+                    phase = Phase::Anchored { until: t + hold };
+                }
+                log.contact(t, phase.touching(), [0.0, 0.0]);
+                h = h.min(1e-6);
+            }
+            (Phase::Pivot(e), _) => {
+                log.overturned(t, e);
+                break;
+            }
+        }
+    }
+    for (ti, dw) in impulses {
+        let idx = ((ti / dt_out).round() as usize).min(series.len().saturating_sub(1));
+        series.theta_ddot[idx] += dw / dt_out;
+    }
+    let events = log.finish(series.t.last().copied().unwrap_or(t));
+    Ok(PaperRun {
+        series,
+        events,
+        onset_eq8,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A half disc (segment of width D/2): area 1/2, centroid 4 r / (3 pi), second moment
+    /// about the diameter pi r^4 / 8 per half disc.
+    #[test]
+    fn half_disc_segment() {
+        let r = 2.0;
+        let (frac, d, i_own) = segment(2.0 * r, r);
+        assert!((frac - 0.5).abs() < 1e-12, "{frac}");
+        let dc = 4.0 * r / (3.0 * std::f64::consts::PI);
+        assert!((d - dc).abs() < 1e-12, "{d} vs {dc}");
+        let area = std::f64::consts::PI * r * r / 2.0;
+        let i_about_diameter = std::f64::consts::PI * r.powi(4) / 8.0;
+        let expected = i_about_diameter / area - dc * dc;
+        assert!(
+            (i_own - expected).abs() < 1e-6 * expected,
+            "{i_own} vs {expected}"
+        );
+    }
+}
