@@ -10,12 +10,12 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     /// The file could not be read at all.
-    #[error("{path}: cannot read the model file: {source}")]
+    #[error("{path}: cannot read the model file: {reason}")]
     Io {
         /// The file that was asked for.
         path: PathBuf,
-        /// The operating system's reason.
-        source: std::io::Error,
+        /// The operating system's reason (in the message, so not also a `source`).
+        reason: std::io::Error,
     },
     /// The file is not valid TOML.
     #[error("{path}: not a valid TOML file: {message}")]
@@ -51,12 +51,12 @@ impl ModelError {
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
     /// The file could not be read.
-    #[error("{path}: cannot read the record file: {source}")]
+    #[error("{path}: cannot read the record file: {reason}")]
     Io {
         /// The file that was asked for.
         path: PathBuf,
-        /// The operating system's reason.
-        source: std::io::Error,
+        /// The operating system's reason (in the message, so not also a `source`).
+        reason: std::io::Error,
     },
     /// A line of the file is malformed.
     #[error("{path}:{line}: {problem}")]

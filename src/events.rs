@@ -15,7 +15,7 @@
 //!
 //! From these the log derives:
 //! - **uplift** (the first is the **onset**): an edge leaves the ground while the other
-//!   touches; `pivot` is the other edge;
+//!   touches; `pivot` is the other edge (a body released on one edge lifts at `t = 0`);
 //! - **landing**: a lifted edge touches again: time, edge, `omega_before`, `omega_after` (once
 //!   the first impulse is over), `omega_settled` (once its bounces are over) and the number of
 //!   bounces;
@@ -171,11 +171,25 @@ pub struct EventLog {
 }
 
 impl EventLog {
-    /// A log for a body that starts touching the ground with `touching` (left, right).
+    /// A log for a body that starts touching the ground with `touching` (left, right). A
+    /// body released on one edge (the other lifted) has its onset at `t = 0`.
     pub fn new(touching: [bool; 2]) -> Self {
         let hop = (!touching[0] && !touching[1]).then_some((0.0, 0.0));
+        let mut events = Events::default();
+        if touching[0] != touching[1] {
+            let (edge, pivot) = if touching[0] {
+                (Edge::Right, Edge::Left)
+            } else {
+                (Edge::Left, Edge::Right)
+            };
+            events.uplifts.push(Onset {
+                t: 0.0,
+                edge,
+                pivot,
+            });
+        }
         EventLog {
-            events: Events::default(),
+            events,
             touching,
             last_landing: None,
             pending: [None, None],
@@ -463,6 +477,17 @@ mod tests {
         assert!(ev.hops.is_empty());
     }
 
+    /// A body released on one edge: the onset is the release, the lifted edge and the pivot
+    /// named; flat or airborne starts have none.
+    #[test]
+    fn released_on_one_edge_has_its_onset_at_zero() {
+        let ev = EventLog::new([false, true]).finish(1.0);
+        let o = ev.onset.expect("no onset");
+        assert_eq!((o.t, o.edge, o.pivot), (0.0, Edge::Left, Edge::Right));
+        assert!(EventLog::new([true, true]).finish(1.0).onset.is_none());
+        assert!(EventLog::new([false, false]).finish(1.0).onset.is_none());
+    }
+
     /// Chatter: the landed edge leaves and touches again within DEBOUNCE: one landing with a
     /// bounce, no uplift, no hop.
     #[test]
@@ -478,9 +503,11 @@ mod tests {
         assert_eq!(ev.landings[0].omega_after, -0.35);
         assert_eq!(ev.landings[0].omega_settled, -0.33);
         assert!(ev.hops.is_empty(), "{:?}", ev.hops);
-        // The left edge left during the bounce flight and stays up: an uplift at 1.0 s.
-        assert_eq!(ev.uplifts.len(), 1);
-        assert_eq!((ev.uplifts[0].t, ev.uplifts[0].edge), (1.0, Edge::Left));
+        // Released on its left edge (the onset at 0); the left edge left during the bounce
+        // flight and stays up: an uplift at 1.0 s.
+        assert_eq!(ev.uplifts.len(), 2);
+        assert_eq!((ev.uplifts[0].t, ev.uplifts[0].edge), (0.0, Edge::Right));
+        assert_eq!((ev.uplifts[1].t, ev.uplifts[1].edge), (1.0, Edge::Left));
     }
 
     /// A rebound about the old pivot that lasts longer than DEBOUNCE is an uplift of the
@@ -495,9 +522,10 @@ mod tests {
         log.contact(1.2, [true, true], DOWN);
         let ev = log.finish(2.0);
         assert_eq!(ev.landings.len(), 2);
-        assert_eq!(ev.uplifts.len(), 1);
-        assert_eq!(ev.uplifts[0].t, 1.0);
-        assert!(ev.landings[0].t < ev.uplifts[0].t + 1e-12);
+        // The release (0 s) and the rebound (1.0 s).
+        assert_eq!(ev.uplifts.len(), 2);
+        assert_eq!(ev.uplifts[1].t, 1.0);
+        assert!(ev.landings[0].t < ev.uplifts[1].t + 1e-12);
     }
 
     /// After a dead stop the old pivot pops up and down again within DEBOUNCE (the load moving
@@ -517,8 +545,9 @@ mod tests {
         assert_eq!(ev.landings.len(), 2, "{:?}", ev.landings);
         assert_eq!(ev.landings[0].bounces, 1);
         assert_eq!(ev.landings[1].edge, Edge::Left);
-        assert_eq!(ev.uplifts.len(), 1);
-        assert_eq!((ev.uplifts[0].t, ev.uplifts[0].edge), (2.01, Edge::Left));
+        // The release (0 s) and the real uplift of the old pivot (2.01 s).
+        assert_eq!(ev.uplifts.len(), 2);
+        assert_eq!((ev.uplifts[1].t, ev.uplifts[1].edge), (2.01, Edge::Left));
     }
 
     #[test]

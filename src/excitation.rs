@@ -292,9 +292,9 @@ impl GroundMotion {
 }
 
 fn read_text(path: &Path) -> Result<String, RecordError> {
-    std::fs::read_to_string(path).map_err(|source| RecordError::Io {
+    std::fs::read_to_string(path).map_err(|reason| RecordError::Io {
         path: path.to_path_buf(),
-        source,
+        reason,
     })
 }
 

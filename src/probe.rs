@@ -181,6 +181,27 @@ impl Series {
         }
     }
 
+    /// Gives sample 0 the accelerations and forces of sample 1: an engine that measures them
+    /// over a step (Rapier: `theta'' = (omega_i - omega_(i-1)) / dt`, forces from the step's
+    /// impulses) has none before its first step, and a zero there would be a false step
+    /// in the filtered angular acceleration.
+    pub fn hold_first_rates(&mut self) {
+        if self.len() < 2 {
+            return;
+        }
+        for v in [
+            &mut self.theta_ddot,
+            &mut self.theta_ddot_smooth,
+            &mut self.bulging_abs_accel,
+            &mut self.base_shear,
+            &mut self.reaction,
+            &mut self.contact_left,
+            &mut self.contact_right,
+        ] {
+            v[0] = v[1];
+        }
+    }
+
     /// Appends one sample (the raw angular acceleration also goes to `theta_ddot_smooth`,
     /// which [`crate::events::remove_impulses`] rewrites).
     pub fn push(&mut self, x: &Sample) {

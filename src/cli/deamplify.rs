@@ -46,7 +46,7 @@ pub struct Args {
     /// "hypothesis_effective"}]}]}.
     #[arg(long)]
     pub json: bool,
-    /// Write a Rerun recording of every run (the series of each under compare/e=<e>/...).
+    /// Write a Rerun recording of every run (the series of each under compare/e<e>/..., e.g. compare/e0.3/).
     #[arg(long, value_name = "FILE")]
     pub rrd: Option<PathBuf>,
     /// Draw simulated/estimate ratios against e^n to this PNG file.
@@ -127,7 +127,7 @@ pub fn run(args: Args) -> Result<u8> {
         let compare: Vec<(String, &tankrock::run::Outcome)> = results
             .iter()
             .skip(1)
-            .map(|(r, o)| (format!("e={}", r.restitution), o))
+            .map(|(r, o)| (format!("e{}", r.restitution), o))
             .collect();
         recording::write(
             rrd,
@@ -138,6 +138,7 @@ pub fn run(args: Args) -> Result<u8> {
                 settings: serde_json::to_string_pretty(&settings_json(&opts, &ground))
                     .unwrap_or_default(),
                 outcome: first,
+                label: format!("e{}", first_run.restitution),
                 restitution: first_run.restitution,
                 compare,
                 exaggeration: 100.0,

@@ -250,6 +250,7 @@ pub fn run(args: Args) -> Result<u8> {
                 settings: serde_json::to_string_pretty(&settings_json(&opts, &ground))
                     .unwrap_or_default(),
                 outcome: &out,
+                label: engine_name(opts.engine).to_string(),
                 restitution: opts.sim.restitution,
                 compare,
                 exaggeration: k,

@@ -128,6 +128,10 @@ pub enum Which {
         /// One JSON object: {"rows": [{"check": {...}, "solver"}]}.
         #[arg(long)]
         json: bool,
+        /// Also write a Rerun recording of the block grid: each block as its own entity (pose
+        /// over time), its angular velocity, the law's and the measured omega+ at the landing.
+        #[arg(long, value_name = "FILE")]
+        rrd: Option<PathBuf>,
     },
     /// Overturning under one-sine pulses: the threshold amplitude in Rapier against the
     /// exact rigid theory, and the time of overturning under a stronger pulse.
@@ -245,9 +249,32 @@ fn landing_rows(
     restitutions: &[f64],
     solver: bool,
     s: &SimSettings,
+    rrd: Option<&std::path::Path>,
 ) -> Result<Vec<GridRow>> {
     let err = |e: Box<dyn std::error::Error + Send + Sync>| anyhow::anyhow!("{e}");
-    let mut rows = landings::block_rows(alphas, restitutions, s, solver)?;
+    let mut runs = Vec::new();
+    let mut rows = landings::block_rows_with(alphas, restitutions, s, solver, |a, e, r| {
+        if rrd.is_some() {
+            runs.push((a, e, r));
+        }
+    })?;
+    if let Some(path) = rrd {
+        let cases: Vec<tankrock::recording::GridCase> = runs
+            .iter()
+            .map(|(a, e, r)| tankrock::recording::GridCase {
+                alpha: *a,
+                e: *e,
+                mechanism: Mechanism::block(&landings::grid_block(*a)),
+                run: r,
+                law_ratio: landings::block_law(*a, *e),
+            })
+            .collect();
+        tankrock::recording::write_grid(
+            path,
+            &std::env::args().collect::<Vec<_>>().join(" "),
+            &cases,
+        )?;
+    }
     rows.extend(landings::flat_drop_rows(restitutions, s, solver)?);
     let (_, m2) = twodof(models)?;
     for a in [3.0, 1.0] {
@@ -489,6 +516,7 @@ fn housner_recording(
             )
             .unwrap_or_default(),
             outcome: &rapier,
+            label: "rapier".into(),
             restitution: 0.0,
             compare: vec![("ode".to_string(), &ode)],
             exaggeration: 1.0,
@@ -551,6 +579,7 @@ pub fn run(args: Args) -> Result<u8> {
             restitutions,
             solver,
             json,
+            rrd,
         } => {
             let alphas = super::args::parse_list("--alphas", &alphas)?;
             let es = super::args::parse_list("--restitutions", &restitutions)?;
@@ -560,7 +589,7 @@ pub fn run(args: Args) -> Result<u8> {
             if let Some(e) = es.iter().find(|e| !(0.0..=1.0).contains(*e)) {
                 anyhow::bail!("--restitutions: {e} is not in [0, 1]");
             }
-            let rows = landing_rows(&models, &alphas, &es, solver, &s)?;
+            let rows = landing_rows(&models, &alphas, &es, solver, &s, rrd.as_deref())?;
             if json {
                 println!("{}", json!({"rows": rows, "settings": s}));
             } else {
@@ -608,6 +637,7 @@ pub fn run(args: Args) -> Result<u8> {
                 &landings::GRID_RESTITUTIONS,
                 false,
                 &s,
+                None,
             )?;
             all.extend(rows.into_iter().map(|r| r.check));
             let (c, _) = energy_checks(&b, &s)?;

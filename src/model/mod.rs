@@ -248,9 +248,9 @@ impl TwoDofModel {
 /// or infinity, a negative or zero mass, length or period, an uplift width outside (0, 0.5),
 /// an unknown key.
 pub fn load(path: &Path) -> Result<Model, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+    let text = std::fs::read_to_string(path).map_err(|reason| ModelError::Io {
         path: path.to_path_buf(),
-        source,
+        reason,
     })?;
     parse(path, &text)
 }

@@ -864,7 +864,8 @@ pub fn run(
     let mut scene = Scene::new(mech, ground, settings, init)?;
     let n = (t_end / settings.dt).round() as usize;
     let mut series = Series::with_capacity(n + 1);
-    // The initial state as sample 0 (forces unknown before the first step: the static weight).
+    // The initial state as sample 0; its accelerations and forces, unknown before a step, are
+    // the first step's (`Series::hold_first_rates`).
     let (l, r) = scene.rim_points();
     series.push(&Sample {
         t: 0.0,
@@ -927,6 +928,7 @@ pub fn run(
             progress(x.t);
         }
     }
+    series.hold_first_rates();
     let mut events = log.finish(scene.time());
     if settings.impact == ImpactMode::Solver {
         // Rapier's own solver reports no impulse: measure each landing from the series.

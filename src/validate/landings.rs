@@ -92,6 +92,15 @@ pub struct BlockLanding {
 /// Free rocking of the grid block `alpha` released at `GRID_RELEASE alpha` on its right edge,
 /// restitution `e`, in Rapier at `settings`: the first landing.
 pub fn block_landing(alpha: f64, e: f64, settings: &SimSettings) -> Result<BlockLanding, SimError> {
+    block_run(alpha, e, settings).map(|(l, _)| l)
+}
+
+/// [`block_landing`] with the run itself (for recordings).
+pub fn block_run(
+    alpha: f64,
+    e: f64,
+    settings: &SimSettings,
+) -> Result<(BlockLanding, sim::SimRun), SimError> {
     let b = grid_block(alpha);
     let m = Mechanism::block(&b);
     let p2 = b.mass() * b.g * b.half_diagonal() / b.inertia_about_edge();
@@ -124,13 +133,16 @@ pub fn block_landing(alpha: f64, e: f64, settings: &SimSettings) -> Result<Block
     };
     let run = sim::run(&m, &ground, &s, init, t_end, |_| {})?;
     let ev = &run.events;
-    let Some(first) = ev.landings.first() else {
-        return Ok(BlockLanding {
-            ratio: f64::NAN,
-            settled: None,
-            max_hop: 0.0,
-            after_stop: None,
-        });
+    let Some(first) = ev.landings.first().copied() else {
+        return Ok((
+            BlockLanding {
+                ratio: f64::NAN,
+                settled: None,
+                max_hop: 0.0,
+                after_stop: None,
+            },
+            run,
+        ));
     };
     let ratio = first.omega_after / first.omega_before;
     let after: Vec<f64> = run
@@ -148,12 +160,13 @@ pub fn block_landing(alpha: f64, e: f64, settings: &SimSettings) -> Result<Block
             .sqrt();
         w / first.omega_before.abs()
     });
-    Ok(BlockLanding {
+    let summary = BlockLanding {
         ratio,
         settled,
         max_hop: ev.hops.iter().fold(0.0f64, |a, h| a.max(h.height)),
         after_stop: (law <= 0.0 && e == 0.0).then_some(peak),
-    })
+    };
+    Ok((summary, run))
 }
 
 /// An absolute comparison `|measured - expected| <= tolerance`.
@@ -177,6 +190,17 @@ pub fn block_rows(
     settings: &SimSettings,
     solver: bool,
 ) -> Result<Vec<GridRow>, SimError> {
+    block_rows_with(alphas, restitutions, settings, solver, |_, _, _| {})
+}
+
+/// [`block_rows`], handing each block's Rapier run to `keep` (alpha, e, run).
+pub fn block_rows_with(
+    alphas: &[f64],
+    restitutions: &[f64],
+    settings: &SimSettings,
+    solver: bool,
+    mut keep: impl FnMut(f64, f64, sim::SimRun),
+) -> Result<Vec<GridRow>, SimError> {
     let native = SimSettings {
         impact: ImpactMode::Solver,
         ..*settings
@@ -185,7 +209,8 @@ pub fn block_rows(
     for &alpha in alphas {
         for &e in restitutions {
             let law = block_law(alpha, e);
-            let m = block_landing(alpha, e, settings)?;
+            let (m, run) = block_run(alpha, e, settings)?;
+            keep(alpha, e, run);
             let n = if solver {
                 Some(block_landing(alpha, e, &native)?)
             } else {
