@@ -24,6 +24,12 @@
 //!   contact's rebound, the old pivot popping up while the load moves over to the landed
 //!   edge, or Newton's rebounds that die out geometrically); it is not a new uplift, a new
 //!   landing or a hop;
+//! - **lift-off chatter**: an edge that lifts, touches again *at rest* (rim-point speed
+//!   below [`crate::impact::REST_SPEED`], see [`EventLog::with_base_width`]) within
+//!   [`DEBOUNCE`] of its uplift (no landing in between) and lifts again within [`DEBOUNCE`]
+//!   of that touch has lifted once, at its first lift: the touch is no landing (the soft
+//!   contact letting go of a heavy edge over a few steps). A touch that is not followed by a lift within
+//!   [`DEBOUNCE`] is a landing, however short the uplift was;
 //! - **hop**: both edges off the ground (start, duration, the largest height of the lower rim
 //!   point), bounces excepted;
 //! - **overturned**: time and the edge the body fell over.
@@ -157,6 +163,10 @@ struct Pending {
     other_down: bool,
 }
 
+/// A touch held back as possible lift-off chatter: its time and the angular velocities
+/// before and after its impulse (none for a soft contact's touch).
+type HeldTouch = (f64, Option<(f64, f64)>);
+
 /// Builds [`Events`] from the facts an engine reports (see the module docs).
 #[derive(Debug, Clone)]
 pub struct EventLog {
@@ -168,6 +178,11 @@ pub struct EventLog {
     pending: [Option<Pending>; 2],
     /// An open flight (both edges off): start time, largest height of the lower rim point.
     hop: Option<(f64, f64)>,
+    /// A touch within [`DEBOUNCE`] of the same edge's uplift, not yet known to be lift-off
+    /// chatter: its time and angular velocities.
+    chatter: [Option<HeldTouch>; 2],
+    /// Angular velocity below which an impact is a touch at rest (may be chatter), rad/s.
+    rest_omega: f64,
 }
 
 impl EventLog {
@@ -194,7 +209,18 @@ impl EventLog {
             last_landing: None,
             pending: [None, None],
             hop,
+            chatter: [None, None],
+            rest_omega: 0.0,
         }
+    }
+
+    /// The base is `width` (m) wide, the distance of a landing rim point from the pivot: an
+    /// impact whose rim-point speed `|omega| width` is below [`crate::impact::REST_SPEED`]
+    /// is a touch at rest, which may be lift-off chatter (module docs). Without it only
+    /// touches reported without an impulse (a soft contact's) can be.
+    pub fn with_base_width(mut self, width: f64) -> Self {
+        self.rest_omega = crate::impact::REST_SPEED / width.max(f64::MIN_POSITIVE);
+        self
     }
 
     /// Which rim points touch now (left, right).
@@ -274,6 +300,14 @@ impl EventLog {
 
     fn lift(&mut self, t: f64, e: Edge, other_down: bool) {
         let i = slot(e);
+        if let Some((tc, _)) = self.chatter[i] {
+            if t - tc < DEBOUNCE {
+                // Lift-off chatter: the uplift goes on from its first lift.
+                self.chatter[i] = None;
+                return;
+            }
+        }
+        self.flush_chatter();
         let recent = self.recent(t);
         if recent {
             self.pending[i] = Some(Pending { t, other_down });
@@ -294,7 +328,46 @@ impl EventLog {
         }
     }
 
+    /// Whether a touch of `e` at `t` may be chatter of its lift-off: at rest (no impulse, or
+    /// one below the rest speed), the other edge down, no flight, and the last uplift of `e`
+    /// less than [`DEBOUNCE`] ago with no landing since.
+    fn may_be_chatter(&self, t: f64, e: Edge, omegas: Option<(f64, f64)>) -> bool {
+        let i = slot(e);
+        if omegas.is_some_and(|(wb, _)| wb.abs() >= self.rest_omega) {
+            return false;
+        }
+        let Some(u) = self.events.uplifts.iter().rev().find(|u| u.edge == e) else {
+            return false;
+        };
+        self.touching[1 - i]
+            && self.hop.is_none()
+            && self.pending[i].is_none()
+            && t - u.t < DEBOUNCE
+            && self.last_landing.is_none_or(|(_, tl)| tl < u.t)
+    }
+
+    /// Touches held back as possible chatter are landings after all.
+    fn flush_chatter(&mut self) {
+        for e in [Edge::Left, Edge::Right] {
+            if let Some((tc, omegas)) = self.chatter[slot(e)].take() {
+                self.land(tc, e, omegas);
+            }
+        }
+    }
+
     fn touch(&mut self, t: f64, e: Edge, omegas: Option<(f64, f64)>) {
+        self.flush_chatter();
+        let i = slot(e);
+        if self.may_be_chatter(t, e, omegas) {
+            self.touching[i] = true;
+            self.chatter[i] = Some((t, omegas));
+            return;
+        }
+        self.land(t, e, omegas);
+    }
+
+    /// `e` touches at `t`: a landing, or a bounce of the last one.
+    fn land(&mut self, t: f64, e: Edge, omegas: Option<(f64, f64)>) {
         let i = slot(e);
         self.touching[i] = true;
         // A hop ends when either edge touches; if the other edge stays up the body now
@@ -347,10 +420,17 @@ impl EventLog {
         }
     }
 
-    /// Lifts pending for longer than [`DEBOUNCE`] after their landing are real lifts.
+    /// Lifts pending for longer than [`DEBOUNCE`] after their landing are real lifts; touches
+    /// not followed by a lift within [`DEBOUNCE`] are landings.
     fn expire(&mut self, t: f64) {
         for e in [Edge::Left, Edge::Right] {
             let i = slot(e);
+            if let Some((tc, omegas)) = self.chatter[i] {
+                if t - tc >= DEBOUNCE {
+                    self.chatter[i] = None;
+                    self.land(tc, e, omegas);
+                }
+            }
             if let (Some(p), Some((_, tl))) = (self.pending[i], self.last_landing) {
                 if t - tl >= DEBOUNCE {
                     self.pending[i] = None;
@@ -486,6 +566,55 @@ mod tests {
         assert_eq!((o.t, o.edge, o.pivot), (0.0, Edge::Left, Edge::Right));
         assert!(EventLog::new([true, true]).finish(1.0).onset.is_none());
         assert!(EventLog::new([false, false]).finish(1.0).onset.is_none());
+    }
+
+    /// A heavy edge let go over a few steps: lift, touch 66 us later, lift again. One
+    /// uplift at the first lift, no landing; the landing that ends the uplift is counted.
+    #[test]
+    fn lift_off_chatter_is_one_uplift() {
+        let mut log = EventLog::new([true, true]).with_base_width(51.5);
+        log.contact(2.532314, [false, true], [1e-9, 0.0]);
+        log.impact(2.532380, Edge::Left, 2.5e-8, -1e-9);
+        log.contact(2.532380, [true, true], DOWN);
+        log.contact(2.532381, [false, true], [1e-9, 0.0]);
+        log.impact(2.5848, Edge::Left, 4e-4, 1e-6);
+        log.contact(2.5848, [true, true], DOWN);
+        let ev = log.finish(3.0);
+        assert_eq!(ev.uplifts.len(), 1, "{:?}", ev.uplifts);
+        assert_eq!(ev.uplifts[0].t, 2.532314);
+        assert_eq!(ev.landings.len(), 1, "{:?}", ev.landings);
+        assert_eq!(ev.landings[0].t, 2.5848);
+    }
+
+    /// A short uplift that ends on the ground (the edge stays down) is an uplift and a
+    /// landing, however short: near the onset threshold that is all the rocking there is.
+    /// So is a fast return that lifts again at once (a Newton rebound).
+    #[test]
+    fn a_short_uplift_that_stays_down_is_a_landing() {
+        let mut log = EventLog::new([true, true]).with_base_width(51.5);
+        log.contact(0.5, [true, false], [0.0, 1e-7]);
+        log.impact(0.51, Edge::Right, -2e-3, 1e-3);
+        log.contact(0.51, [true, false], [0.0, 0.0]);
+        log.contact(0.8, [true, false], [0.0, 1e-3]);
+        let ev = log.finish(0.9);
+        assert_eq!(
+            ev.landings.len(),
+            1,
+            "a rebound is a landing: {:?}",
+            ev.landings
+        );
+        let mut log = EventLog::new([true, true]).with_base_width(51.5);
+        log.contact(1.0, [true, false], [0.0, 1e-7]);
+        log.impact(1.005, Edge::Right, -1e-4, 0.0);
+        log.contact(1.005, [true, true], DOWN);
+        log.contact(1.5, [true, true], DOWN);
+        let ev = log.finish(2.0);
+        assert_eq!(ev.uplifts.len(), 1);
+        assert_eq!(ev.landings.len(), 1);
+        assert_eq!(
+            (ev.landings[0].t, ev.landings[0].omega_before),
+            (1.005, -1e-4)
+        );
     }
 
     /// Chatter: the landed edge leaves and touches again within DEBOUNCE: one landing with a

@@ -521,7 +521,7 @@ pub fn simulate(
             &[0.0, 0.0, init.omega, init.q_dot],
         ),
     );
-    let mut log = EventLog::new(phase.touching());
+    let mut log = EventLog::new(phase.touching()).with_base_width(2.0 * b);
     let dt_out = settings.output_dt;
     let n_out = (t_end / dt_out).round() as usize;
     let mut series = Series::with_capacity(n_out + 1);

@@ -486,7 +486,7 @@ pub fn simulate(
     let dt_out = settings.output_dt;
     let n_out = (t_end / dt_out).round() as usize;
     let mut series = Series::with_capacity(n_out + 1);
-    let mut log = EventLog::new([true, true]);
+    let mut log = EventLog::new([true, true]).with_base_width(p.d);
     let mut phase = Phase::Anchored { until: 0.0 };
     let mut y = [0.0; 4];
     let mut t = 0.0;

@@ -42,6 +42,16 @@ pub struct FilterSettings {
     pub impulses: Impulses,
 }
 
+impl FilterSettings {
+    /// Time at each end of a run within which the zero-phase filter's window reaches past
+    /// the data, s: half a period of the cut-off, `1 / (2 f_c)` (0.167 s at 3 Hz). There the
+    /// filtered value leans on the padding (it continues the raw signal's last trend) rather
+    /// than on the motion, so peaks are not read there.
+    pub fn edge_time(&self) -> f64 {
+        0.5 / self.cutoff_hz
+    }
+}
+
 impl Default for FilterSettings {
     fn default() -> Self {
         FilterSettings {
@@ -52,7 +62,8 @@ impl Default for FilterSettings {
     }
 }
 
-/// The peak filtered angular acceleration between two consecutive landings.
+/// The peak filtered angular acceleration between two consecutive landings (none for an
+/// interval that lies within the filter's edge time of the run's end).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
     /// Number of landings before this interval (0: from onset to the first landing).
@@ -92,7 +103,8 @@ pub struct Report {
     pub max_uplift_left: f64,
     /// Largest uplift of the right edge, m.
     pub max_uplift_right: f64,
-    /// Largest |filtered angular acceleration|, rad/s^2.
+    /// Largest |filtered angular acceleration|, rad/s^2, away from the run's ends
+    /// ([`FilterSettings::edge_time`]).
     pub max_theta_ddot_filtered: f64,
     /// Peak |bulging absolute acceleration| / peak ground acceleration.
     pub effective_s: f64,
@@ -199,14 +211,27 @@ pub fn build(
         }
     }
 
-    // Intervals: onset -> landing 1 -> landing 2 -> ... -> end.
+    // Intervals: onset -> landing 1 -> landing 2 -> ... -> end, each searched only where
+    // the filtered value is the motion's (not within the filter's edge time of either end).
     let mut peaks = Vec::new();
+    let (t_first, t_last) = (
+        series.t.first().copied().unwrap_or(0.0),
+        series.t.last().copied().unwrap_or(0.0),
+    );
+    let edge = filter.edge_time();
+    let (lo, hi) = (
+        index_of(series, t_first + edge),
+        index_of(series, t_last - edge),
+    );
     if let Some(onset) = events.onset {
         let mut bounds = vec![onset.t];
         bounds.extend(events.landings.iter().map(|l| l.t).filter(|&t| t > onset.t));
-        bounds.push(series.t.last().copied().unwrap_or(onset.t));
+        bounds.push(t_last);
         for (k, w) in bounds.windows(2).enumerate() {
-            let (i0, i1) = (index_of(series, w[0]), index_of(series, w[1]));
+            let (i0, i1) = (
+                index_of(series, w[0]).max(lo),
+                index_of(series, w[1]).min(hi),
+            );
             if i1 <= i0 {
                 continue;
             }
@@ -233,8 +258,8 @@ pub fn build(
     Ok(Report {
         max_uplift_left: max_pos(&series.uplift_left),
         max_uplift_right: max_pos(&series.uplift_right),
-        max_theta_ddot_filtered: if events.onset.is_some() {
-            max_abs(&filtered)
+        max_theta_ddot_filtered: if events.onset.is_some() && hi > lo {
+            max_abs(&filtered[lo..=hi])
         } else {
             0.0
         },
@@ -285,4 +310,79 @@ fn index_of(s: &Series, t: f64) -> usize {
         return 0;
     }
     (((t - s.t[0]) / dt).round().max(0.0) as usize).min(s.len().saturating_sub(1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::events::Onset;
+    use crate::model::BlockModel;
+    use crate::probe::{Edge, Sample, Support};
+
+    /// A raw angular acceleration of 0.05 rad/s^2 that swings to -0.56 over the last 50 ms
+    /// (a rebound train still under way when the run stops: measured so under the FE
+    /// protocol at e = 0.5). The filtered value at the end leans on that last trend, with no
+    /// data after it; the peaks and the maximum are read before the edge time.
+    #[test]
+    fn peaks_are_not_read_where_the_filter_runs_out_of_data() {
+        let dt = 1e-3;
+        let n = 3001;
+        let mut s = Series::with_capacity(n);
+        for i in 0..n {
+            let t = i as f64 * dt;
+            s.push(&Sample {
+                t,
+                ground_accel: 0.0,
+                theta: 0.0,
+                omega: 0.0,
+                theta_ddot: 0.05 - 0.61 * ((t - 2.95).max(0.0) / 0.05),
+                uplift_left: 0.0,
+                uplift_right: 0.0,
+                bulging_disp: 0.0,
+                bulging_vel: 0.0,
+                bulging_abs_accel: 0.0,
+                base_shear: 0.0,
+                reaction: 0.0,
+                contact_left: 0.0,
+                contact_right: 0.0,
+                support: Support::Left,
+                slip: 0.0,
+            });
+        }
+        let onset = Onset {
+            t: 0.5,
+            edge: Edge::Right,
+            pivot: Edge::Left,
+        };
+        let events = Events {
+            onset: Some(onset),
+            uplifts: vec![onset],
+            ..Events::default()
+        };
+        let mech = Mechanism::block(&BlockModel {
+            name: "b".into(),
+            g: 9.81,
+            width: 1.0,
+            height: 4.0,
+            depth: 1.0,
+            density: 2000.0,
+        });
+        let ground = GroundMotion::harmonic(1.0, 1.0, 0.0, 3.0);
+        let f = FilterSettings::default();
+        let r = build(&s, &events, &mech, &ground, None, f).unwrap();
+        let end = *r.theta_ddot_filtered.last().unwrap();
+        eprintln!("filtered end {end}, max {}", r.max_theta_ddot_filtered);
+        assert!(end < -0.3, "the filtered end leans on the tail: {end}");
+        let last = r.peaks.last().unwrap();
+        assert!(
+            last.t <= 3.0 - f.edge_time() + dt,
+            "peak read at {} s",
+            last.t
+        );
+        assert!(
+            r.max_theta_ddot_filtered < 0.5 * end.abs(),
+            "max {} against the end's {end}",
+            r.max_theta_ddot_filtered
+        );
+    }
 }

@@ -165,6 +165,127 @@ fn tank_events_agree_under_the_fe_protocol() {
     compare("tank FE", &r, &o, None);
 }
 
+/// A real accelerogram (El Centro 1940 x 2, first 6 s, e = 0): the same landing sequence
+/// (count and edges) in both engines up to the direct integration's predictability horizon
+/// (`validate::landings::agreement`; here it is past 6 s), each landing within 2 ms.
+/// Guards the lift-off chatter rule: before it, Rapier's soft contact letting go of the
+/// heavy edge at 2.5323 s (a touch 66 us after the lift, at 2.5e-8 rad/s) counted as a
+/// landing and shifted every later one.
+///
+/// Why 2 ms and not the FE protocol's 1 ms: Rapier's onsets come 0.04-0.13 ms after the
+/// exact moment balance (its contact force is read from the step's impulses), but the
+/// record has slow zero crossings of that balance: at 5.655 s the lag is 0.44 ms, and the
+/// landing that ends that uplift (5.765 s, at 2.2e-3 rad/s) comes 1.02 ms early. The other
+/// ten landings agree within 0.14 ms.
+#[test]
+fn tank_landings_agree_under_el_centro() {
+    let m = Mechanism::tank(
+        &common::tank(),
+        &TankOptions {
+            uplift_width: 0.04,
+            mode: OscillatorMode::Horizontal,
+            pivot_load: true,
+        },
+    )
+    .unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models/records/elcentro-1940-180.AT2");
+    let rec = tankrock::excitation::read_record(
+        &path,
+        tankrock::excitation::AccelUnit::MetresPerSecondSquared,
+    )
+    .unwrap()
+    .scaled(2.0);
+    let a = tankrock::validate::landings::agreement(
+        &m,
+        &GroundMotion::Record(rec),
+        6.0,
+        0.0,
+        |_| (0.0, 6.0),
+        &SimSettings::default(),
+    )
+    .unwrap();
+    eprintln!(
+        "El Centro x2: {} / {} landings (rapier / direct) to {:.3} s{}",
+        a.rapier.len(),
+        a.ode.len(),
+        a.window_end.0,
+        if a.window_end.1 {
+            " (predictability horizon)"
+        } else {
+            ""
+        }
+    );
+    assert!(a.ode.len() >= 8, "only {} landings compared", a.ode.len());
+    assert_eq!(a.rapier.len(), a.ode.len(), "landings");
+    for (r, o) in a.rapier.iter().zip(&a.ode) {
+        eprintln!(
+            "  rapier {:.5} s edge {}, direct {:.5} s edge {}",
+            r.0, r.1, o.0, o.1
+        );
+        assert_eq!(r.1, o.1, "edge of the landing at {:.5} s", o.0);
+        assert!(
+            (r.0 - o.0).abs() < 2e-3,
+            "landing {:.5} s vs {:.5} s",
+            r.0,
+            o.0
+        );
+    }
+}
+
+/// The same record at e = 0.7 to 3 s: rebound trains on either edge, each ended by the
+/// impact law's rest rule and a hold. Guards the warm start after a split step's tiny
+/// remainder (`sim::MIN_SUBSTEP`): before it, a 4e-8 s remainder at 2.3597 s handed the next
+/// step 1225 times its impulse, the tank's right edge flew up at 0.018 rad/s and landed at
+/// 2.559 s where the direct integration lands at 2.487 s (72 ms). Tolerance 5 ms: the first
+/// train's rest is reached at a different bounce (Rapier's 5th, the direct integration's
+/// 6th), which moves the end of the hold by 1.1 ms; the next train inherits it and its
+/// shorter flights spread it to 4.1 ms (measured) by its last bounce at 2.598 s.
+#[test]
+fn tank_rebound_trains_agree_under_el_centro() {
+    let m = Mechanism::tank(
+        &common::tank(),
+        &TankOptions {
+            uplift_width: 0.04,
+            mode: OscillatorMode::Horizontal,
+            pivot_load: true,
+        },
+    )
+    .unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models/records/elcentro-1940-180.AT2");
+    let rec = tankrock::excitation::read_record(
+        &path,
+        tankrock::excitation::AccelUnit::MetresPerSecondSquared,
+    )
+    .unwrap()
+    .scaled(2.0);
+    let a = tankrock::validate::landings::agreement(
+        &m,
+        &GroundMotion::Record(rec),
+        3.0,
+        0.7,
+        |_| (0.0, 3.0),
+        &SimSettings::default(),
+    )
+    .unwrap();
+    assert!(a.ode.len() >= 10, "only {} landings compared", a.ode.len());
+    assert_eq!(a.rapier.len(), a.ode.len(), "landings");
+    for (r, o) in a.rapier.iter().zip(&a.ode) {
+        eprintln!(
+            "  rapier {:.5} s edge {}, direct {:.5} s edge {}",
+            r.0, r.1, o.0, o.1
+        );
+        assert_eq!(r.1, o.1, "edge of the landing at {:.5} s", o.0);
+        assert!(
+            (r.0 - o.0).abs() < 5e-3,
+            "landing {:.5} s vs {:.5} s",
+            r.0,
+            o.0
+        );
+    }
+}
+
 /// A block under a pulse 20 % above its overturning threshold falls over at the same time
 /// (10 ms) in both engines, and Rapier's threshold is the exact one to within three
 /// bisection brackets (tankrock::validate::overturning).

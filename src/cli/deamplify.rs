@@ -27,9 +27,10 @@ ratio is within 25 % of e^n, and the decay per landing fitted to the simulated r
 pub struct Args {
     /// Model file (tank), e.g. models/lng-51m.toml.
     pub model: PathBuf,
-    /// Restitution coefficients of the landings (Newton's impact law), comma-separated.
+    /// Restitution coefficients of the landings (Newton's impact law), comma-separated: one
+    /// run per value.
     #[arg(long, value_name = "LIST", default_value = "0,0.3,0.5,0.7,0.9,1.0")]
-    pub restitution: String,
+    pub restitutions: String,
     /// Leave out the direct integration that runs beside each Rapier run, and the error
     /// budget (which adds the paper's own equations, Eq. 6-7).
     #[arg(long)]
@@ -62,9 +63,12 @@ pub fn run(args: Args) -> Result<u8> {
     let model = model::load(&args.model)?;
     let ground = ground_motion(&args.motion, &model)?;
     let opts = run_options(&args.engine, &ground)?;
-    let es = parse_list("--restitution", &args.restitution)?;
+    if args.engine.restitution.is_some() {
+        anyhow::bail!("deamplify runs one case per restitution: give them as --restitutions LIST (e.g. --restitutions 0,0.7)");
+    }
+    let es = parse_list("--restitutions", &args.restitutions)?;
     if let Some(e) = es.iter().find(|e| !(0.0..=1.0).contains(*e)) {
-        anyhow::bail!("--restitution: every value must be in [0, 1], got {e}");
+        anyhow::bail!("--restitutions: every value must be in [0, 1], got {e}");
     }
     if args.landings == 0 || args.landings > 1000 {
         anyhow::bail!("--landings must be 1..=1000, got {}", args.landings);

@@ -91,3 +91,31 @@ pub fn run() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// No command defines a flag twice (e.g. once itself and once in a flattened group):
+    /// clap checks that only in debug builds, and the tests run in release.
+    #[test]
+    fn no_command_defines_a_flag_twice() {
+        use clap::CommandFactory;
+        fn walk(c: &clap::Command, path: &str, dups: &mut Vec<String>) {
+            let mut seen = std::collections::BTreeSet::new();
+            for a in c.get_arguments() {
+                if let Some(l) = a.get_long() {
+                    if !seen.insert(l.to_string()) {
+                        dups.push(format!("{path}: --{l}"));
+                    }
+                }
+            }
+            for s in c.get_subcommands() {
+                walk(s, &format!("{path} {}", s.get_name()), dups);
+            }
+        }
+        let mut dups = Vec::new();
+        walk(&Cli::command(), "tankrock", &mut dups);
+        assert!(dups.is_empty(), "flags defined twice: {dups:?}");
+    }
+}

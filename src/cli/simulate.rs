@@ -486,13 +486,14 @@ fn human_summary(
     if !r.peaks.is_empty() {
         let _ = writeln!(
             w,
-            "\npeak filtered angular acceleration between landings ({} Hz, order {}, impulses {}):",
+            "\npeak filtered angular acceleration between landings ({} Hz, order {}, impulses {}; not read within {:.3} s of the run's ends, where the filter runs out of data):",
             r.filter.cutoff_hz,
             r.filter.order,
             match r.filter.impulses {
                 Impulses::Include => "included",
                 Impulses::Exclude => "excluded",
-            }
+            },
+            r.filter.edge_time()
         );
         let _ = writeln!(
             w,

@@ -67,6 +67,20 @@ pub enum SimError {
     Setting(String),
 }
 
+/// A world step shorter than this fraction of the step (the remainder of a step split at a
+/// landing just before its end) hands no impulses on: the next step starts cold.
+///
+/// Warm starting scales the last step's impulses by the ratio of the step lengths, which
+/// is right for a force times a step, but the impulses of a very short step mostly hold
+/// the penetration and absorb velocity errors, which do not shrink with it. Measured: after
+/// a 4e-8 s remainder the next step warm-started at 1225 times its impulse and threw the
+/// tank's edge up at 0.018 rad/s (El Centro x 2, e = 0.7, 2.3598 s); the direct integration
+/// has the body at rest there.
+pub const MIN_SUBSTEP: f64 = 0.01;
+
+/// The warm-start coefficient after a step shorter than [`MIN_SUBSTEP`] (a cold start).
+const WARMSTART_AFTER_SHORT: f64 = 0.0;
+
 /// The Rapier scene of one mechanism under one ground motion.
 pub struct Scene {
     world: PhysicsWorld,
@@ -536,8 +550,14 @@ impl Scene {
     fn world_step(&mut self, dt: f64, lifted: [bool; 2]) {
         self.world.integration_parameters.dt = dt;
         // Warm starting re-applies last step's impulses: scale them to this step's length
-        // (a step split at a landing is two short steps).
-        self.world.integration_parameters.warmstart_coefficient = dt / self.last_world_dt;
+        // (a step split at a landing is two short steps), unless that step was too short
+        // to say anything about the force (MIN_SUBSTEP).
+        self.world.integration_parameters.warmstart_coefficient =
+            if self.last_world_dt < MIN_SUBSTEP * self.settings.dt {
+                WARMSTART_AFTER_SHORT
+            } else {
+                dt / self.last_world_dt
+            };
         self.last_world_dt = dt;
         if lifted.iter().any(|&l| l) {
             let hooks = landing::LiftedEdges {
@@ -885,7 +905,7 @@ pub fn run(
         support: Support::from_touching(scene.touching()),
         slip: 0.0,
     });
-    let mut log = EventLog::new(scene.touching());
+    let mut log = EventLog::new(scene.touching()).with_base_width(2.0 * mech.half_width);
     let mut max_slip: f64 = 0.0;
     let every = (n / 200).max(1);
     let mut steps = 0;
