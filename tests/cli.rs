@@ -349,7 +349,7 @@ fn deamplify_json_has_the_documented_keys() {
         "models/lng-51m.toml",
         "--protocol",
         "fe",
-        "--restitution",
+        "--restitutions",
         "0,0.7",
         "--landings",
         "3",
@@ -374,6 +374,7 @@ fn deamplify_json_has_the_documented_keys() {
         "ratio",
         "hypothesis_set",
         "hypothesis_effective",
+        "direct_ratio",
     ] {
         assert!(l.get(key).is_some(), "landings[0].{key} missing");
     }
@@ -381,6 +382,21 @@ fn deamplify_json_has_the_documented_keys() {
     let l1 = &runs[1]["landings"][1];
     let n = l1["n"].as_f64().unwrap();
     assert!((l1["hypothesis_set"].as_f64().unwrap() - 0.7f64.powf(n)).abs() < 1e-12);
+}
+
+/// deamplify's list is --restitutions; the single-run --restitution is refused with the way
+/// out (it was once taken silently by one of two flags of the same name).
+#[test]
+fn deamplify_refuses_a_single_restitution() {
+    let out = tankrock(&[
+        "deamplify",
+        "models/lng-51m.toml",
+        "--restitution",
+        "0.5",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--restitutions"), "{err}");
 }
 
 #[test]
