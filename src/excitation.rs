@@ -291,11 +291,29 @@ impl GroundMotion {
     }
 }
 
+/// Largest record file read, bytes (64 MiB). The longest strong-motion records (a few
+/// minutes at 200 Hz, one value per 10-15 characters) are under 1 MiB; a file 64 times that
+/// is not a record.
+pub const MAX_RECORD_BYTES: u64 = 64 << 20;
+
+/// Largest number of samples in a record (a million: 83 minutes at 200 Hz, 17 at 1 kHz).
+pub const MAX_RECORD_SAMPLES: usize = 1_000_000;
+
 fn read_text(path: &Path) -> Result<String, RecordError> {
-    std::fs::read_to_string(path).map_err(|reason| RecordError::Io {
+    let io = |reason| RecordError::Io {
         path: path.to_path_buf(),
         reason,
-    })
+    };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_RECORD_BYTES {
+        return Err(RecordError::File {
+            path: path.to_path_buf(),
+            problem: format!(
+                "the file has {size} bytes, more than the {MAX_RECORD_BYTES} a record can have: is it the right file?"
+            ),
+        });
+    }
+    std::fs::read_to_string(path).map_err(io)
 }
 
 fn line_err(path: &Path, line: usize, problem: impl Into<String>) -> RecordError {
@@ -341,10 +359,21 @@ pub fn parse_at2(path: &Path, text: &str) -> Result<Record, RecordError> {
     if npts == 0 {
         return Err(line_err(path, 4, "NPTS must be positive"));
     }
+    if npts > MAX_RECORD_SAMPLES {
+        return Err(line_err(
+            path,
+            4,
+            format!(
+                "NPTS = {npts} is more than the {MAX_RECORD_SAMPLES} samples a record can have"
+            ),
+        ));
+    }
     if !(dt.is_finite() && dt > 0.0) {
         return Err(line_err(path, 4, format!("DT must be positive, got {dt}")));
     }
-    let mut accel = Vec::with_capacity(npts);
+    // The declared count is checked against what the file holds, not trusted: nothing is
+    // allocated up front beyond what the text can hold (a value takes two characters).
+    let mut accel = Vec::with_capacity(npts.min(text.len() / 2 + 1));
     for (i, line) in lines.iter().enumerate().skip(4) {
         for tok in line.split_whitespace() {
             let v: f64 = tok
@@ -358,6 +387,15 @@ pub fn parse_at2(path: &Path, text: &str) -> Result<Record, RecordError> {
                 ));
             }
             accel.push(v * G_STANDARD);
+            if accel.len() > npts {
+                return Err(RecordError::File {
+                    path: path.to_path_buf(),
+                    problem: format!(
+                        "the header announces NPTS = {npts}, the file holds more values (line {})",
+                        i + 1
+                    ),
+                });
+            }
         }
     }
     if accel.len() != npts {
@@ -490,6 +528,13 @@ pub fn parse_csv(path: &Path, text: &str, unit: AccelUnit) -> Result<Record, Rec
         }
         times.push(t);
         accel.push(a * factor);
+        if times.len() > MAX_RECORD_SAMPLES {
+            return Err(line_err(
+                path,
+                i + 1,
+                format!("more than the {MAX_RECORD_SAMPLES} samples a record can have"),
+            ));
+        }
     }
     if times.len() < 2 {
         return Err(RecordError::File {

@@ -32,6 +32,7 @@ pub mod overturn;
 pub mod paper;
 pub mod planar;
 pub mod probe;
+pub mod ranges;
 pub mod recording;
 pub mod report;
 pub mod run;

@@ -81,6 +81,8 @@ pub struct OdeSettings {
     pub landing: LandingRule,
     /// Restitution `e` and friction `mu` of the impacts.
     pub law: Law,
+    /// Largest number of integrator steps (a budget; `None`: none).
+    pub max_steps: Option<usize>,
 }
 
 impl Default for OdeSettings {
@@ -93,6 +95,7 @@ impl Default for OdeSettings {
                 restitution: 0.0,
                 friction: 10.0,
             },
+            max_steps: None,
         }
     }
 }
@@ -126,6 +129,14 @@ pub enum OdeError {
     /// Too many impacts without time advancing (a rebound sequence that does not end).
     #[error("more than {0} impacts at t = {1:.6} s without the motion advancing")]
     ImpactLoop(usize, f64),
+    /// The run took more integrator steps than its budget.
+    #[error("the direct integration took more than {max} steps by t = {t:.6} s (--max-steps): shorten --end or raise --max-steps")]
+    Budget {
+        /// The budget.
+        max: usize,
+        /// Time reached, s.
+        t: f64,
+    },
     /// The contact would slide: the direct integration keeps its contacts stuck.
     #[error(
         "the base would slide at t = {t:.6} s (the shear exceeds mu = {mu} times the normal force); the direct integration keeps contacts stuck and cannot follow: raise --friction, keep the pivot load on, or use --engine rapier"
@@ -535,6 +546,7 @@ pub fn simulate(
     let mut t = 0.0;
     let mut h = settings.tol.max_step.min(1e-4);
     let mut stalls = 0usize;
+    let mut taken = 0usize;
 
     series.push(&sys.sample(phase, 0.0, &y));
     next_out += 1;
@@ -567,6 +579,7 @@ pub fn simulate(
                     h,
                     &settings.tol,
                     |step| {
+                        taken += 1;
                         while next_out <= n_out && next_out as f64 * dt_out <= step.t1 + 1e-12 {
                             let ts = next_out as f64 * dt_out;
                             series.push(&sys.sample(ph, ts, &step.eval(ts)));
@@ -576,6 +589,9 @@ pub fn simulate(
                 )?
             }
         };
+        if let Some(max) = settings.max_steps.filter(|&max| taken > max) {
+            return Err(OdeError::Budget { max, t: stop.t });
+        }
         if stop.t > t + 1e-12 {
             stalls = 0;
         } else {

@@ -312,6 +312,8 @@ pub struct PaperSettings {
     pub tol: Tolerances,
     /// Restitution of the landings, `theta'+ = -e theta'-`.
     pub restitution: f64,
+    /// Largest number of integrator steps (a budget; `None`: none).
+    pub max_steps: Option<usize>,
 }
 
 /// The result of a paper-equation run.
@@ -329,6 +331,14 @@ pub struct PaperRun {
 /// An error of the paper-equation integration.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PaperError {
+    /// The run took more integrator steps than its budget.
+    #[error("the integration of Eq. (6)-(7) took more than {max} steps by t = {t:.6} s (--max-steps): shorten --end or raise --max-steps")]
+    Budget {
+        /// The budget.
+        max: usize,
+        /// Time reached, s.
+        t: f64,
+    },
     /// The integrator failed.
     #[error("the integration of Eq. (6)-(7) failed at t = {t:.6} s ({what})")]
     Integration {
@@ -501,6 +511,7 @@ pub fn simulate(
         .collect();
     series.push(&sys.sample(phase, 0.0, &y));
     let mut stalls = 0usize;
+    let mut taken = 0usize;
     while t < t_end {
         let now = sys.events(phase, t, &y);
         let due = match phase {
@@ -537,6 +548,7 @@ pub fn simulate(
                     h,
                     &settings.tol,
                     |step| {
+                        taken += 1;
                         while next_out <= n_out && next_out as f64 * dt_out <= step.t1 + 1e-12 {
                             let ts = next_out as f64 * dt_out;
                             let ys = step.eval(ts);
@@ -560,6 +572,9 @@ pub fn simulate(
                 )?
             }
         };
+        if let Some(max) = settings.max_steps.filter(|&max| taken > max) {
+            return Err(PaperError::Budget { max, t: stop.t });
+        }
         if stop.t > t + 1e-12 {
             stalls = 0;
         } else {

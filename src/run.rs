@@ -42,6 +42,9 @@ pub struct RunOptions {
     pub init: InitialState,
     /// End time, s.
     pub end: f64,
+    /// Largest number of steps a run may take (Rapier: `end / dt`, checked before it starts;
+    /// the integrators: accepted steps); `None`: no budget.
+    pub max_steps: Option<usize>,
 }
 
 impl Default for RunOptions {
@@ -58,6 +61,7 @@ impl Default for RunOptions {
             filter: FilterSettings::default(),
             init: InitialState::default(),
             end: 5.0,
+            max_steps: None,
         }
     }
 }
@@ -88,6 +92,14 @@ pub enum RunError {
     /// The paper's equations are those of a tank.
     #[error("--engine paper integrates the paper's tank equations (Eq. 6-7): {0} is a {1} model; use --engine rapier or ode")]
     PaperNeedsTank(String, &'static str),
+    /// The run would take more steps than its budget.
+    #[error("the run needs {needed} Rapier steps (end / dt), more than --max-steps {max}: shorten --end, raise --dt or raise --max-steps")]
+    Budget {
+        /// Steps needed.
+        needed: usize,
+        /// The budget.
+        max: usize,
+    },
     /// The paper-equation integration failed.
     #[error(transparent)]
     Paper(#[from] crate::paper::PaperError),
@@ -149,6 +161,7 @@ pub fn ode_settings(opts: &RunOptions) -> OdeSettings {
             restitution: opts.sim.restitution,
             friction: opts.sim.friction,
         },
+        max_steps: opts.max_steps,
         ..OdeSettings::default()
     }
 }
@@ -164,6 +177,12 @@ pub fn run(
         return Err(RunError::End(opts.end));
     }
     let mech = mechanism(model, opts)?;
+    if let (Engine::Rapier, Some(max)) = (opts.engine, opts.max_steps) {
+        let needed = (opts.end / opts.sim.dt).round() as usize;
+        if needed > max {
+            return Err(RunError::Budget { needed, max });
+        }
+    }
     let mut onset_eq8 = None;
     let (mut series, events, max_slip, steps) = match opts.engine {
         Engine::Rapier => {
@@ -197,6 +216,7 @@ pub fn run(
                     output_dt: opts.sim.dt,
                     tol: crate::integrate::Tolerances::default(),
                     restitution: opts.sim.restitution,
+                    max_steps: opts.max_steps,
                 },
             )?;
             onset_eq8 = r.onset_eq8.map(|(t, edge)| crate::events::Onset {

@@ -121,6 +121,18 @@ pub fn header(axes: &[Axis]) -> String {
     h
 }
 
+/// The case indices of shard `(k, n)` (1-based) of a grid of `count` cases.
+pub fn shard_cases(count: usize, shard: (usize, usize)) -> Result<Vec<usize>, ArgError> {
+    let (k, n) = shard;
+    if n == 0 || k == 0 || k > n {
+        return Err(ArgError::new(
+            "--shard",
+            format!("must be K/N with 1 <= K <= N, got {k}/{n}"),
+        ));
+    }
+    Ok((0..count).filter(|i| i % n == k - 1).collect())
+}
+
 /// Runs the cases of `axes` selected by `shard` (`(k, n)`, 1-based) on `jobs` threads and
 /// returns the CSV rows in case order. `progress` is called after each case.
 pub fn run_sweep(
@@ -132,14 +144,25 @@ pub fn run_sweep(
     jobs: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<String>, ArgError> {
-    let (k, n) = shard;
-    if n == 0 || k == 0 || k > n {
-        return Err(ArgError::new(
-            "--shard",
-            format!("must be K/N with 1 <= K <= N, got {k}/{n}"),
-        ));
-    }
-    let cases: Vec<usize> = (0..case_count(axes)).filter(|i| i % n == k - 1).collect();
+    let cases = shard_cases(case_count(axes), shard)?;
+    run_cases(model, template, base, axes, &cases, jobs, &|_, _| {
+        progress()
+    })
+}
+
+/// Runs the listed cases on `jobs` threads and returns their rows in the order of `cases`;
+/// `on_row(index, row)` receives each row as soon as it is done (from any thread), e.g. to
+/// append it to a partial file.
+#[allow(clippy::too_many_arguments)]
+pub fn run_cases(
+    model: &Model,
+    template: &MotionTemplate,
+    base: &RunOptions,
+    axes: &[Axis],
+    cases: &[usize],
+    jobs: usize,
+    on_row: &(dyn Fn(usize, &str) + Sync),
+) -> Result<Vec<String>, ArgError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
@@ -149,11 +172,43 @@ pub fn run_sweep(
             .par_iter()
             .map(|&i| {
                 let row = run_case(model, template, base, axes, i);
-                progress();
+                on_row(i, &row);
                 row
             })
             .collect()
     });
+    Ok(rows)
+}
+
+/// The finished rows of a partial sweep file (its header first, then rows in the order
+/// they finished): case index -> row. A last line without its newline (the process was
+/// killed while writing it) is not a row. Fails if the header is not `header`.
+pub fn read_partial(
+    text: &str,
+    header: &str,
+) -> Result<std::collections::BTreeMap<usize, String>, String> {
+    let complete = match text.rfind('\n') {
+        Some(i) => &text[..=i],
+        None => "",
+    };
+    let mut lines = complete.lines();
+    match lines.next() {
+        Some(h) if h == header => {}
+        Some(_) => return Err("its header is not this sweep's (other axes or version)".into()),
+        None => return Err("it holds no header".into()),
+    }
+    let mut rows = std::collections::BTreeMap::new();
+    for (k, line) in lines.enumerate() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let idx: usize = line
+            .split(',')
+            .next()
+            .and_then(|c| c.parse().ok())
+            .ok_or_else(|| format!("line {}: no case index", k + 2))?;
+        rows.insert(idx, line.to_string());
+    }
     Ok(rows)
 }
 

@@ -388,12 +388,7 @@ fn deamplify_json_has_the_documented_keys() {
 /// out (it was once taken silently by one of two flags of the same name).
 #[test]
 fn deamplify_refuses_a_single_restitution() {
-    let out = tankrock(&[
-        "deamplify",
-        "models/lng-51m.toml",
-        "--restitution",
-        "0.5",
-    ]);
+    let out = tankrock(&["deamplify", "models/lng-51m.toml", "--restitution", "0.5"]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--restitutions"), "{err}");

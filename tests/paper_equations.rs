@@ -76,6 +76,7 @@ fn the_integration_is_the_printed_equations() {
         &ground,
         2.5,
         &PaperSettings {
+            max_steps: None,
             output_dt: 1e-3,
             tol: Default::default(),
             restitution: 0.0,
@@ -196,6 +197,7 @@ fn eq8_onset_precedes_the_equations_own_balance() {
         &GroundMotion::fe_protocol(1.0),
         3.0,
         &PaperSettings {
+            max_steps: None,
             output_dt: 1e-3,
             tol: Default::default(),
             restitution: 0.0,

@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use serde_json::json;
 
 use tankrock::analytic::{estimate, Estimate, Parameters};
-use tankrock::model::{self, Model, TankModel};
+use tankrock::model::{Model, TankModel};
 
 use super::args::{parse_list, parse_range_or_list, read_record, CsvUnit};
 
@@ -64,7 +64,7 @@ pub struct Args {
 
 /// Reads a tank model or explains why the file is not one.
 pub fn load_tank(path: &std::path::Path) -> Result<TankModel> {
-    match model::load(path)? {
+    match super::args::load_model(path)? {
         Model::Tank(t) => Ok(t),
         other => bail!(
             "{}: this command needs a tank model (kind = \"tank\"), got kind = \"{}\"",
@@ -147,12 +147,40 @@ pub fn run(args: Args) -> Result<u8> {
         })
         .collect();
 
+    check_finite(&table)?;
     if args.json {
         print_json(&columns, &table);
     } else {
         print!("{}", render(&args, zmax, &tank, &columns, &table));
     }
     Ok(0)
+}
+
+/// No table prints `inf` or `NaN`: a value that cannot be computed stops the command with
+/// what it is and where (possible only with --allow-extreme inputs).
+fn check_finite(table: &[Vec<Estimate>]) -> Result<()> {
+    for row in table {
+        for e in row {
+            let values = [
+                (
+                    "Eq. (16) angular acceleration",
+                    e.theta_ddot().unwrap_or(0.0),
+                ),
+                ("Eq. (18) bulging acceleration", e.bulging_accel),
+                ("Eq. (19a) base shear", e.base_shear),
+                ("Eq. (19b) vertical reaction", e.reaction),
+                ("Eq. (12) onset acceleration", e.onset_zmax),
+                ("the C_C = 0 threshold of Eq. (16)", e.eq16_threshold_zmax),
+            ];
+            if let Some((what, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
+                bail!(
+                    "{what} cannot be computed at S = {}: it comes out as {v} (the model's values overflow double precision; check the ranges the warnings above name)",
+                    e.s_ratio
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 fn list(xs: &[f64]) -> String {

@@ -207,6 +207,10 @@ pub struct EngineArgs {
     /// End time of the run, s (default: when the ground motion ends).
     #[arg(long, value_name = "S")]
     pub end: Option<f64>,
+    /// A budget: stop with an error rather than take more than N steps per run (Rapier:
+    /// end / dt, checked before it starts; the integrators: accepted steps).
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -278,8 +282,51 @@ fn default_period(model: &Model) -> Option<f64> {
     }
 }
 
-/// Builds the ground motion from the arguments.
+static ALLOW_EXTREME: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Sets `--allow-extreme` for this process (the CLI's global flag).
+pub fn set_allow_extreme(allow: bool) {
+    ALLOW_EXTREME.store(allow, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Values outside their physical ranges: an error naming each and the way out, or with
+/// `--allow-extreme` a warning each.
+pub fn enforce_ranges(what: &str, found: &[tankrock::ranges::OutOfRange]) -> Result<()> {
+    if found.is_empty() {
+        return Ok(());
+    }
+    if ALLOW_EXTREME.load(std::sync::atomic::Ordering::Relaxed) {
+        for f in found {
+            eprintln!("warning: {what}: {f}");
+        }
+        return Ok(());
+    }
+    let lines: Vec<String> = found.iter().map(|f| format!("  {f}")).collect();
+    bail!(
+        "{what}: {} value(s) outside their physical range:\n{}\nfix them, or pass --allow-extreme to run anyway",
+        found.len(),
+        lines.join("\n")
+    )
+}
+
+/// Reads a model file and checks its physical ranges ([`enforce_ranges`]).
+pub fn load_model(path: &Path) -> Result<Model> {
+    let model = tankrock::model::load(path)?;
+    enforce_ranges(
+        &path.display().to_string(),
+        &tankrock::ranges::check_model(&model),
+    )?;
+    Ok(model)
+}
+
+/// Builds the ground motion from the arguments and checks its physical ranges.
 pub fn ground_motion(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
+    let g = ground_motion_unchecked(m, model)?;
+    enforce_ranges("ground motion", &tankrock::ranges::check_ground(&g))?;
+    Ok(g)
+}
+
+fn ground_motion_unchecked(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
     let finite = |name: &str, v: f64| -> Result<()> {
         if !v.is_finite() {
             bail!("{name} must be a finite number, got {v}");
@@ -398,6 +445,7 @@ pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> 
         ImpulsesArg::Exclude => Impulses::Exclude,
     };
     o.end = e.end.unwrap_or_else(|| ground.end_time());
+    o.max_steps = e.max_steps;
     if !(o.end.is_finite() && o.end > 0.0) {
         bail!("--end must be positive, got {}", o.end);
     }

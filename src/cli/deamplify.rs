@@ -8,7 +8,7 @@ use serde_json::json;
 
 use tankrock::deamplify::{self, Run};
 use tankrock::excitation::GroundMotion;
-use tankrock::model::{self, Model};
+use tankrock::model::Model;
 use tankrock::{figure, recording, spectrum};
 
 use super::args::parse_list;
@@ -60,7 +60,7 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> Result<u8> {
-    let model = model::load(&args.model)?;
+    let model = super::args::load_model(&args.model)?;
     let ground = ground_motion(&args.motion, &model)?;
     let opts = run_options(&args.engine, &ground)?;
     if args.engine.restitution.is_some() {

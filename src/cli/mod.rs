@@ -27,6 +27,10 @@ pub const EXIT_CHECK_FAILED: u8 = 1;
 #[command(name = "tankrock", version, about, long_about = None)]
 #[command(after_help = "Exit status: 0 ok, 1 a validation check failed, 2 usage or input error.")]
 struct Cli {
+    /// Run with values outside their physical ranges (a 300 m tank, a 100 m/s^2 shake):
+    /// each is a warning instead of an error. The ranges and their sources: src/ranges.rs.
+    #[arg(long, global = true)]
+    allow_extreme: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -68,6 +72,7 @@ pub fn run() -> ExitCode {
             };
         }
     };
+    args::set_allow_extreme(cli.allow_extreme);
     let result = match cli.command {
         Command::Analytic(a) => analytic::run(a),
         Command::Magnification(a) => magnification::run(a),

@@ -7,7 +7,7 @@ use anyhow::{bail, Context, Result};
 use serde_json::json;
 
 use tankrock::excitation::{GroundMotion, G_STANDARD};
-use tankrock::model::{self, Model};
+use tankrock::model::Model;
 use tankrock::overturn;
 
 use super::args::{parse_list, run_options, EngineArgs};
@@ -40,7 +40,7 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(mut args: Args) -> Result<u8> {
-    let model = model::load(&args.model)?;
+    let model = super::args::load_model(&args.model)?;
     let periods = parse_list("--periods", &args.periods)?;
     if let Some(p) = periods.iter().find(|p| !(**p > 0.0 && **p <= 20.0)) {
         bail!("--periods: {p} s is not a period in (0, 20] s");

@@ -9,7 +9,7 @@ use anyhow::{Context, Result};
 use serde_json::json;
 
 use tankrock::excitation::GroundMotion;
-use tankrock::model::{self, Model};
+use tankrock::model::Model;
 use tankrock::ode::LandingRule;
 use tankrock::report::Impulses;
 use tankrock::run::{self, Engine, Outcome, RunOptions};
@@ -119,7 +119,7 @@ pub fn run_with_progress(
 
 /// Runs the command; returns the exit code.
 pub fn run(args: Args) -> Result<u8> {
-    let model = model::load(&args.model)?;
+    let model = super::args::load_model(&args.model)?;
     let ground = ground_motion(&args.motion, &model)?;
     let mut opts = run_options(&args.engine, &ground)?;
     if let Some(th) = args.theta0 {

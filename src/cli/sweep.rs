@@ -6,7 +6,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{bail, Context, Result};
 
-use tankrock::model;
 use tankrock::sweep::{self, Axis, MotionTemplate, Param};
 
 use super::args::parse_range_or_list;
@@ -48,9 +47,15 @@ pub struct Args {
     /// Run only shard K of N (1-based), e.g. 2/8.
     #[arg(long, value_name = "K/N", default_value = "1/1")]
     pub shard: String,
-    /// Write the CSV here (default: standard output).
+    /// Write the CSV here (default: standard output). Rows go to FILE.partial as cases
+    /// finish; FILE appears, complete and in case order, only when every case is done.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// Finish an interrupted sweep: keep the rows already in FILE.partial, run the missing
+    /// cases, write FILE (the same bytes as an uninterrupted run). Give the same model, grid
+    /// and options as the first run.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
 }
 
 /// Arguments of `tankrock sweep-merge`.
@@ -91,7 +96,7 @@ fn write_out(path: &Option<PathBuf>, text: &str) -> Result<()> {
 
 /// Runs `sweep`.
 pub fn run(args: Args) -> Result<u8> {
-    let model = model::load(&args.model)?;
+    let model = super::args::load_model(&args.model)?;
     let mut axes = Vec::new();
     for g in &args.grid {
         let (name, values) = g
@@ -104,6 +109,23 @@ pub fn run(args: Args) -> Result<u8> {
         let values = parse_range_or_list(&format!("--grid {name}"), values)?;
         axes.push(Axis { param, values });
     }
+    let mut extreme = Vec::new();
+    for a in &axes {
+        let range = match a.param {
+            Param::Amplitude => Some(tankrock::ranges::GROUND_ACCELERATION),
+            Param::Period => Some(tankrock::ranges::PERIOD),
+            _ => None,
+        };
+        if let Some(r) = range {
+            let key = format!("--grid {}", a.param.name());
+            extreme.extend(
+                a.values
+                    .iter()
+                    .filter_map(|&v| tankrock::ranges::check_value(&key, v.abs(), r)),
+            );
+        }
+    }
+    super::args::enforce_ranges("sweep", &extreme)?;
     let count = sweep::case_count(&axes);
     if count > 100_000 {
         bail!("the grid has {count} cases; more than 100000 is surely a mistake");
@@ -124,28 +146,136 @@ pub fn run(args: Args) -> Result<u8> {
     };
     let probe_ground = tankrock::excitation::GroundMotion::fe_protocol(1.0);
     let base = run_options(&args.engine, &probe_ground)?;
-    let mine = (0..count).filter(|i| i % shard.1 == shard.0 - 1).count();
-    let bar = (std::io::stderr().is_terminal() && mine > 1)
-        .then(|| indicatif::ProgressBar::new(mine as u64));
+    let cases = sweep::shard_cases(count, shard)?;
+    let header = sweep::header(&axes);
+    let out = match (&args.csv, &args.resume) {
+        (Some(c), Some(r)) if c != r => {
+            bail!(
+                "--csv {} and --resume {} name different files: --resume FILE alone is enough",
+                c.display(),
+                r.display()
+            )
+        }
+        (c, r) => r.clone().or_else(|| c.clone()),
+    };
+    let Some(out) = out else {
+        // Standard output: nothing to resume from.
+        let rows = run_with_progress(
+            &model,
+            &template,
+            &base,
+            &axes,
+            &cases,
+            args.jobs,
+            &|_, _| {},
+        )?;
+        let mut text = header;
+        text.push('\n');
+        for r in rows {
+            text.push_str(&r);
+            text.push('\n');
+        }
+        write_out(&None, &text)?;
+        return Ok(0);
+    };
+    let partial = tmp_path(&out);
+    let mut done = std::collections::BTreeMap::new();
+    if args.resume.is_some() {
+        if out.exists() && !partial.exists() {
+            bail!(
+                "{} is complete already (no {} to resume from)",
+                out.display(),
+                partial.display()
+            );
+        }
+        let text = std::fs::read_to_string(&partial).with_context(|| {
+            format!(
+                "--resume: cannot read {} (nothing to resume; run without --resume)",
+                partial.display()
+            )
+        })?;
+        done = sweep::read_partial(&text, &header)
+            .map_err(|e| anyhow::anyhow!("--resume {}: {e}", partial.display()))?;
+        done.retain(|i, _| cases.binary_search(i).is_ok());
+        eprintln!(
+            "resuming: {} of {} cases done, {} to run",
+            done.len(),
+            cases.len(),
+            cases.len() - done.len()
+        );
+    }
+    // The partial file: the header and the rows kept, then each row as it finishes.
+    let mut start = header.clone();
+    start.push('\n');
+    for r in done.values() {
+        start.push_str(r);
+        start.push('\n');
+    }
+    std::fs::write(&partial, &start).with_context(|| format!("writing {}", partial.display()))?;
+    let file = std::sync::Mutex::new(
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&partial)
+            .with_context(|| format!("opening {}", partial.display()))?,
+    );
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let append = |_: usize, row: &str| {
+        let mut line = row.to_string();
+        line.push('\n');
+        let mut f = file.lock().unwrap_or_else(|p| p.into_inner());
+        if f.write_all(line.as_bytes()).is_err() {
+            failed.store(true, Ordering::Relaxed);
+        }
+    };
+    let todo: Vec<usize> = cases
+        .iter()
+        .copied()
+        .filter(|i| !done.contains_key(i))
+        .collect();
+    let rows = run_with_progress(&model, &template, &base, &axes, &todo, args.jobs, &append)?;
+    if failed.load(Ordering::Relaxed) {
+        bail!("writing {} failed (disk full?): its rows are incomplete; fix that and run again with --resume {}", partial.display(), out.display());
+    }
+    for (i, r) in todo.into_iter().zip(rows) {
+        done.insert(i, r);
+    }
+    // Every case is done: the partial becomes the file, rows in case order.
+    let mut text = header;
+    text.push('\n');
+    for r in done.values() {
+        text.push_str(r);
+        text.push('\n');
+    }
+    std::fs::write(&partial, &text).with_context(|| format!("writing {}", partial.display()))?;
+    std::fs::rename(&partial, &out).with_context(|| format!("writing {}", out.display()))?;
+    Ok(0)
+}
+
+/// Runs `cases`, with a progress bar on a terminal; `on_row` gets each finished row.
+fn run_with_progress(
+    model: &tankrock::model::Model,
+    template: &MotionTemplate,
+    base: &tankrock::run::RunOptions,
+    axes: &[Axis],
+    cases: &[usize],
+    jobs: usize,
+    on_row: &(dyn Fn(usize, &str) + Sync),
+) -> Result<Vec<String>> {
+    let bar = (std::io::stderr().is_terminal() && cases.len() > 1)
+        .then(|| indicatif::ProgressBar::new(cases.len() as u64));
     let done = AtomicU64::new(0);
-    let progress = || {
+    let each = |i: usize, row: &str| {
+        on_row(i, row);
         let d = done.fetch_add(1, Ordering::Relaxed) + 1;
         if let Some(b) = &bar {
             b.set_position(d);
         }
     };
-    let rows = sweep::run_sweep(&model, &template, &base, &axes, shard, args.jobs, &progress)?;
+    let rows = sweep::run_cases(model, template, base, axes, cases, jobs, &each)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let mut text = sweep::header(&axes);
-    text.push('\n');
-    for r in rows {
-        text.push_str(&r);
-        text.push('\n');
-    }
-    write_out(&args.csv, &text)?;
-    Ok(0)
+    Ok(rows)
 }
 
 /// Runs `sweep-merge`.

@@ -248,12 +248,25 @@ impl TwoDofModel {
 /// or infinity, a negative or zero mass, length or period, an uplift width outside (0, 0.5),
 /// an unknown key.
 pub fn load(path: &Path) -> Result<Model, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|reason| ModelError::Io {
+    let io = |reason| ModelError::Io {
         path: path.to_path_buf(),
         reason,
-    })?;
+    };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_MODEL_BYTES {
+        return Err(ModelError::Syntax {
+            path: path.to_path_buf(),
+            message: format!(
+                "the file has {size} bytes, more than the {MAX_MODEL_BYTES} a model file can have: is it the right file?"
+            ),
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(io)?;
     parse(path, &text)
 }
+
+/// Largest model file read, bytes (1 MiB; the bundled ones are under 4 KiB).
+pub const MAX_MODEL_BYTES: u64 = 1 << 20;
 
 /// Parses and validates model text; `path` is used only in error messages and for the
 /// default name.

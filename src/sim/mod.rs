@@ -78,6 +78,9 @@ pub enum SimError {
 /// has the body at rest there.
 pub const MIN_SUBSTEP: f64 = 0.01;
 
+/// Fewest steps per period of the oscillator (its spring force is explicit per step).
+pub const STEPS_PER_SPRING_PERIOD: f64 = 20.0;
+
 /// The warm-start coefficient after a step shorter than [`MIN_SUBSTEP`] (a cold start).
 const WARMSTART_AFTER_SHORT: f64 = 0.0;
 
@@ -133,6 +136,27 @@ impl Scene {
         init: InitialState,
     ) -> Result<Self, SimError> {
         check_settings(settings)?;
+        if let Some(o) = mech.oscillator {
+            // The spring force is explicit, set once per step: symplectic Euler is stable
+            // below dt = T / pi and accurate to a per cent below T / 20.
+            if o.period < STEPS_PER_SPRING_PERIOD * settings.dt {
+                return Err(SimError::Setting(format!(
+                    "the oscillator's period {} s spans fewer than {STEPS_PER_SPRING_PERIOD} steps of dt = {} s: its explicit spring force would be inaccurate or unstable; lower --dt to {} s or less",
+                    o.period,
+                    settings.dt,
+                    o.period / STEPS_PER_SPRING_PERIOD
+                )));
+            }
+        }
+        if ![init.theta, init.omega, init.q, init.q_dot]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            return Err(SimError::Setting(format!(
+                "the initial state must be finite, got theta {} rad, omega {} rad/s, q {} m, q' {} m/s",
+                init.theta, init.omega, init.q, init.q_dot
+            )));
+        }
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, -mech.g * ground.gravity_scale(0.0), 0.0);
         let ip = &mut world.integration_parameters;
