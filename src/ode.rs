@@ -58,6 +58,13 @@ use crate::mechanism::{Mechanism, OscillatorMode};
 use crate::planar::{self, Dynamics, Gen, Loading, Support3, N, Q, THETA, X, Y};
 use crate::probe::{Edge, Sample, Series, Support};
 
+/// A step or event that advances time by less than this (s) is a stall; 10 000 stalls in a
+/// row end the run with [`OdeError::ImpactLoop`]. Measured: the 2DOF model under a 3 m/s^2,
+/// 0.4 s sine with e = 0.5 ends a hop sequence at 0.74995 s with its left rim grazing the
+/// ground, and cycled landing -> pivot in tension -> flight -> landing every 1.5e-10 s (a
+/// hang eating 1.8 GB) before this guard, which had counted steps under 1e-12 s.
+pub const STALL_ADVANCE: f64 = 1e-9;
+
 /// What happens when a rim point hits the ground.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -126,8 +133,10 @@ pub enum OdeError {
         /// Time, s.
         t: f64,
     },
-    /// Too many impacts without time advancing (a rebound sequence that does not end).
-    #[error("more than {0} impacts at t = {1:.6} s without the motion advancing")]
+    /// Too many contact changes without time advancing: a rebound sequence that does not end,
+    /// or a rim point grazing the ground that the pivot would have to pull and that lands
+    /// again as soon as it is released.
+    #[error("the contact state changed {0} times within {STALL_ADVANCE:e} s each at t = {1:.6} s (a rim point grazing the ground with no net contact force): the direct integration cannot go on; use --engine rapier for this case, or change the excitation slightly")]
     ImpactLoop(usize, f64),
     /// The run took more integrator steps than its budget.
     #[error("the direct integration took more than {max} steps by t = {t:.6} s (--max-steps): shorten --end or raise --max-steps")]
@@ -592,7 +601,7 @@ pub fn simulate(
         if let Some(max) = settings.max_steps.filter(|&max| taken > max) {
             return Err(OdeError::Budget { max, t: stop.t });
         }
-        if stop.t > t + 1e-12 {
+        if stop.t > t + STALL_ADVANCE {
             stalls = 0;
         } else {
             stalls += 1;

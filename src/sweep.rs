@@ -31,6 +31,9 @@ pub enum Param {
     Friction,
     /// Record scale factor.
     Scale,
+    /// Which record of a suite ([`MotionTemplate::Records`]): the axis values are indices
+    /// into the suite, the CSV cell is the record's name.
+    Record,
 }
 
 impl Param {
@@ -43,11 +46,12 @@ impl Param {
             "uplift_width" => Param::UpliftWidth,
             "friction" => Param::Friction,
             "scale" => Param::Scale,
+            "record" => Param::Record,
             other => {
                 return Err(ArgError::new(
                     "--grid",
                     format!(
-                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale)"
+                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale, record)"
                     ),
                 ))
             }
@@ -62,6 +66,7 @@ impl Param {
             Param::UpliftWidth => "uplift_width",
             Param::Friction => "friction",
             Param::Scale => "scale",
+            Param::Record => "record",
         }
     }
 }
@@ -93,6 +98,105 @@ pub enum MotionTemplate {
     },
     /// A record scaled by the case's scale (default 1).
     Record(crate::excitation::Record),
+    /// A suite of records, each with its name (the CSV cell), chosen by the case's
+    /// [`Param::Record`] index and scaled by its scale (default 1).
+    Records(Vec<(String, crate::excitation::Record)>),
+}
+
+/// The shard `(k, n)` (1-based) of this process in a job array, from its environment
+/// (`var` reads a variable):
+/// - Slurm: `SLURM_ARRAY_TASK_ID`, `SLURM_ARRAY_TASK_MIN`, `SLURM_ARRAY_TASK_STEP` (1 when
+///   unset) and `SLURM_ARRAY_TASK_COUNT`; the array must be one evenly stepped range
+///   (`--array=1-8`, `0-15:1`, `%4` throttling allowed), so that its tasks are the shards
+///   `1..=n`;
+/// - a Kubernetes Indexed Job: `JOB_COMPLETION_INDEX` (0-based), with the count given as
+///   `count` (Kubernetes does not put the completion count in the environment).
+///
+/// `count`, when given with Slurm, must equal the array's task count.
+pub fn shard_from_env(
+    var: impl Fn(&str) -> Option<String>,
+    count: Option<usize>,
+) -> Result<(usize, usize), ArgError> {
+    let err = |m: String| Err(ArgError::new("--shard auto", m));
+    let int = |name: &str| -> Result<Option<i64>, ArgError> {
+        match var(name) {
+            None => Ok(None),
+            Some(v) => v.trim().parse().map(Some).map_err(|_| {
+                ArgError::new("--shard auto", format!("{name}={v:?} is not an integer"))
+            }),
+        }
+    };
+    if let Some(id) = int("SLURM_ARRAY_TASK_ID")? {
+        let Some(n) = int("SLURM_ARRAY_TASK_COUNT")? else {
+            return err("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not (Slurm 17.02 or later sets both)".into());
+        };
+        let min = int("SLURM_ARRAY_TASK_MIN")?.unwrap_or(id.min(1));
+        let step = int("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1);
+        let max = int("SLURM_ARRAY_TASK_MAX")?.unwrap_or(min + step * (n - 1));
+        if n < 1 || step < 1 || (id - min) % step != 0 || id < min || id > max {
+            return err(format!(
+                "task {id} is not on the array {min}-{max}:{step} of {n} tasks"
+            ));
+        }
+        if min + step * (n - 1) != max {
+            return err(format!(
+                "the array {min}-{max}:{step} has {n} tasks, not one evenly stepped range: submit it as --array=1-{n}"
+            ));
+        }
+        let n = n as usize;
+        if let Some(c) = count {
+            if c != n {
+                return err(format!("auto/{c} given, but the Slurm array has {n} tasks"));
+            }
+        }
+        return Ok((((id - min) / step) as usize + 1, n));
+    }
+    if let Some(index) = int("JOB_COMPLETION_INDEX")? {
+        let Some(n) = count else {
+            return err("JOB_COMPLETION_INDEX is set (a Kubernetes Indexed Job) but not the count: give it as --shard auto/N with N = the Job's completions".into());
+        };
+        if index < 0 || index as usize >= n {
+            return err(format!("JOB_COMPLETION_INDEX={index} is outside 0..{n}"));
+        }
+        return Ok((index as usize + 1, n));
+    }
+    err("neither SLURM_ARRAY_TASK_ID (a Slurm job array) nor JOB_COMPLETION_INDEX (a Kubernetes Indexed Job) is set: run it inside a job array, or give the shard as K/N".into())
+}
+
+/// A [`Param::Record`] axis needs a suite ([`MotionTemplate::Records`]) and indices into it.
+fn check_axes(template: &MotionTemplate, axes: &[Axis]) -> Result<(), ArgError> {
+    for a in axes.iter().filter(|a| a.param == Param::Record) {
+        let n = match template {
+            MotionTemplate::Records(list) => list.len(),
+            _ => 0,
+        };
+        if let Some(v) = a
+            .values
+            .iter()
+            .find(|&&v| v < 0.0 || v.fract() != 0.0 || v as usize >= n)
+        {
+            return Err(ArgError::new(
+                "--grid record",
+                format!("value {v} is not an index into the suite of {n} records"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// One CSV cell: the record's name for a [`Param::Record`] axis, the value otherwise.
+fn cell(template: &MotionTemplate, param: Param, v: f64) -> String {
+    match (param, template) {
+        (Param::Record, MotionTemplate::Records(list)) => {
+            let name = list.get(v as usize).map_or("", |(n, _)| n.as_str());
+            if name.contains([',', '"', '\n', '\r']) {
+                format!("\"{}\"", name.replace('"', "\"\""))
+            } else {
+                name.to_string()
+            }
+        }
+        _ => v.to_string(),
+    }
 }
 
 /// The parameter values of case `index` of `axes` (last axis fastest).
@@ -163,6 +267,7 @@ pub fn run_cases(
     jobs: usize,
     on_row: &(dyn Fn(usize, &str) + Sync),
 ) -> Result<Vec<String>, ArgError> {
+    check_axes(template, axes)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
@@ -247,11 +352,20 @@ fn run_case(
         MotionTemplate::Record(r) => {
             GroundMotion::Record(r.clone().scaled(get(Param::Scale).unwrap_or(1.0)))
         }
+        MotionTemplate::Records(list) => {
+            let k = get(Param::Record).unwrap_or(0.0) as usize;
+            match list.get(k) {
+                Some((_, r)) => {
+                    GroundMotion::Record(r.clone().scaled(get(Param::Scale).unwrap_or(1.0)))
+                }
+                None => GroundMotion::fe_protocol(0.0),
+            }
+        }
     };
     opts.end = ground.end_time();
     let mut row = index.to_string();
-    for v in &values {
-        let _ = write!(row, ",{v}");
+    for (a, v) in axes.iter().zip(&values) {
+        let _ = write!(row, ",{}", cell(template, a.param, *v));
     }
     match run::run(model, &ground, &opts, |_| {}) {
         Ok(out) => {

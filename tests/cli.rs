@@ -256,8 +256,9 @@ fn simulate_csv_is_complete_with_units() {
     ] {
         assert!(header.split(',').any(|c| c == col), "{col} not in {header}");
     }
-    // 1 s at the default dt = 5e-5 s: 20 000 steps plus the initial sample.
-    assert_eq!(lines.count(), 20_001);
+    // 1 s at the default dt: 1 / dt steps plus the initial sample.
+    let dt = tankrock::sim::SimSettings::default().dt;
+    assert_eq!(lines.count(), (1.0 / dt).round() as usize + 1);
     assert!(!dir.join("run.csv.partial").exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -378,3 +378,35 @@ fn messages_say_it_once() {
     let err = stderr(&out);
     assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
 }
+
+/// A contact state the direct integration cannot resolve (a rim point grazing the ground
+/// that the pivot would have to pull and that lands again as soon as it is released) ends in a
+/// named error at once, not a hang: the 2DOF model under a 3 m/s^2 sine at e = 0.5 cycled
+/// landing -> tension -> flight every 1.5e-10 s at 0.74995 s, eating memory without end.
+#[test]
+fn a_grazing_contact_loop_is_a_named_error_not_a_hang() {
+    let t0 = std::time::Instant::now();
+    let out = tankrock(&[
+        "simulate",
+        "models/twodof.toml",
+        "--engine",
+        "ode",
+        "--restitution",
+        "0.5",
+        "--amplitude",
+        "3",
+        "--period",
+        "0.4",
+        "--duration",
+        "1",
+        "--no-budget",
+    ]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains("grazing the ground") && err.contains("--engine rapier"),
+        "{err}"
+    );
+    // A generous bound for a shared machine: the loop is caught after 10 000 stalls (ms).
+    assert!(t0.elapsed().as_secs() < 60, "took {:?}", t0.elapsed());
+}

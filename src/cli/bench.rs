@@ -1,5 +1,6 @@
 //! `tankrock bench`: steps per second and real-time factor of the scenes, with the overhead of
-//! our forces and probes as a ratio to a bare Rapier scene with the same bodies.
+//! our forces and probes as a ratio to a bare Rapier scene with the same bodies, and the
+//! throughput of an FE-protocol sweep (cases per second, both engines, 1 and 2 threads).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -18,18 +19,27 @@ use tankrock::sim::{Scene, SimSettings};
     long_about = "Measures steps per second and the real-time factor (simulated s per \
 wall s) of the Rapier tank and 2DOF scenes at the default settings, and of a bare Rapier \
 scene with the same bodies and no ground motion, springs or probes; the overhead of our code \
-is the ratio of the two costs per step, measured in the same run. Timings depend on the \
-machine and its load: compare ratios, not absolute figures."
+is the ratio of the two costs per step, measured in the same run. Then the throughput of an \
+FE-protocol sweep of the paper's tank (--sweep-cases cases over the amplitude) with the Rapier \
+scene and the direct integration on 1 and 2 threads, with the time 1000 cases would take. \
+Timings depend on the machine and its load: compare ratios, not absolute figures."
 )]
 pub struct Args {
     /// Simulated seconds per case.
     #[arg(long, value_name = "S", default_value_t = 2.0)]
     pub seconds: f64,
+    /// Rapier time step, s (default: the validated default of the scene).
+    #[arg(long, value_name = "S")]
+    pub dt: Option<f64>,
+    /// Cases of the sweep-throughput measurement (0: skip it).
+    #[arg(long, value_name = "N", default_value_t = 8)]
+    pub sweep_cases: usize,
     /// Directory holding lng-51m.toml and twodof.toml.
     #[arg(long, value_name = "DIR", default_value = "models")]
     pub models: PathBuf,
-    /// Print one JSON object: {"cases": [{"name", "steps_per_s", "realtime_factor",
-    /// "overhead_ratio"}]}.
+    /// Print one JSON object: {"dt", "steps", "cases": [{"name", "steps_per_s",
+    /// "realtime_factor", "overhead_ratio"}], "sweeps": [{"engine", "jobs", "cases",
+    /// "cases_per_s", "s_per_1000_cases"}]}.
     #[arg(long)]
     pub json: bool,
 }
@@ -51,7 +61,19 @@ pub fn run(args: Args) -> Result<u8> {
     if !(args.seconds.is_finite() && args.seconds > 0.0 && args.seconds <= 600.0) {
         anyhow::bail!("--seconds must be in (0, 600], got {}", args.seconds);
     }
-    let settings = SimSettings::default();
+    let mut settings = SimSettings::default();
+    if let Some(dt) = args.dt {
+        if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
+            anyhow::bail!("--dt must be in (0, 1e-3] s, got {dt}");
+        }
+        settings.dt = dt;
+    }
+    if args.sweep_cases > 1000 {
+        anyhow::bail!(
+            "--sweep-cases must be at most 1000, got {}",
+            args.sweep_cases
+        );
+    }
     let tank_path = args.models.join("lng-51m.toml");
     let twodof_path = args.models.join("twodof.toml");
     let Model::Tank(tank) = model::load(&tank_path)? else {
@@ -104,14 +126,19 @@ pub fn run(args: Args) -> Result<u8> {
             1.0,
         ));
     }
+    let sweeps = sweep_throughput(&Model::Tank(tank), &settings, args.sweep_cases)?;
     if args.json {
         let cases: Vec<_> = rows
             .iter()
             .map(|(n, sps, rt, ov)| json!({"name": n, "steps_per_s": sps, "realtime_factor": rt, "overhead_ratio": ov}))
             .collect();
+        let sweeps: Vec<_> = sweeps
+            .iter()
+            .map(|w| json!({"engine": w.engine, "jobs": w.jobs, "cases": w.cases, "cases_per_s": w.cases_per_s(), "s_per_1000_cases": 1000.0 / w.cases_per_s()}))
+            .collect();
         println!(
             "{}",
-            json!({"dt": settings.dt, "steps": steps, "cases": cases})
+            json!({"dt": settings.dt, "steps": steps, "cases": cases, "sweeps": sweeps})
         );
     } else {
         println!("{} steps of dt = {} s per case", steps, settings.dt);
@@ -122,6 +149,92 @@ pub fn run(args: Args) -> Result<u8> {
         for (n, sps, rt, ov) in &rows {
             println!("{n:<40} {sps:>12.0} {rt:>10.1} {ov:>9.3}");
         }
+        if !sweeps.is_empty() {
+            println!(
+                "\nFE-protocol sweep of the tank ({} cases, amplitude 0.8-1.5 m/s^2, 5 s each)",
+                sweeps[0].cases
+            );
+            println!(
+                "{:<10} {:>5} {:>11} {:>16}",
+                "engine", "jobs", "cases/s", "1000 cases, s"
+            );
+            for w in &sweeps {
+                println!(
+                    "{:<10} {:>5} {:>11.2} {:>16.0}",
+                    w.engine,
+                    w.jobs,
+                    w.cases_per_s(),
+                    1000.0 / w.cases_per_s()
+                );
+            }
+        }
     }
     Ok(0)
+}
+
+/// One sweep-throughput measurement.
+struct SweepTiming {
+    engine: &'static str,
+    jobs: usize,
+    cases: usize,
+    seconds: f64,
+}
+
+impl SweepTiming {
+    fn cases_per_s(&self) -> f64 {
+        self.cases as f64 / self.seconds
+    }
+}
+
+/// Times an FE-protocol sweep of `cases` amplitudes with each engine on 1 and 2 threads (the
+/// rows themselves are the ones `tankrock sweep` writes).
+fn sweep_throughput(
+    model: &Model,
+    settings: &SimSettings,
+    cases: usize,
+) -> Result<Vec<SweepTiming>> {
+    use tankrock::run::{Engine, RunOptions};
+    use tankrock::sweep::{self, Axis, MotionTemplate, Param};
+    if cases == 0 {
+        return Ok(Vec::new());
+    }
+    let values = (0..cases)
+        .map(|k| 0.8 + 0.7 * k as f64 / (cases.max(2) - 1) as f64)
+        .collect();
+    let axes = [Axis {
+        param: Param::Amplitude,
+        values,
+    }];
+    let all: Vec<usize> = (0..cases).collect();
+    let mut out = Vec::new();
+    for (engine, name) in [(Engine::Rapier, "rapier"), (Engine::Ode, "ode")] {
+        let base = RunOptions {
+            engine,
+            sim: *settings,
+            ..RunOptions::default()
+        };
+        for jobs in [1, 2] {
+            let t0 = Instant::now();
+            let rows = sweep::run_cases(
+                model,
+                &MotionTemplate::Fe,
+                &base,
+                &axes,
+                &all,
+                jobs,
+                &|_, _| {},
+            )?;
+            let seconds = t0.elapsed().as_secs_f64();
+            if let Some(bad) = rows.iter().find(|r| r.ends_with('"')) {
+                anyhow::bail!("a benchmark case failed: {bad}");
+            }
+            out.push(SweepTiming {
+                engine: name,
+                jobs,
+                cases,
+                seconds,
+            });
+        }
+    }
+    Ok(out)
 }

@@ -1,7 +1,7 @@
 //! `tankrock sweep` and `tankrock sweep-merge`.
 
 use std::io::{IsTerminal, Write as _};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{bail, Context, Result};
@@ -17,14 +17,19 @@ use super::args::{read_record, run_options, tmp_path, CsvUnit, EngineArgs};
     long_about = "Runs the Cartesian product of the --grid axes in parallel, one CSV row \
 per case (onset, landings, peaks, estimate ratios). The output does not depend on --jobs; \
 --shard K/N runs every N-th case starting at case K-1, so that the N shards of a cluster job \
-array split the sweep without overlap, and `tankrock sweep-merge` joins them."
+array split the sweep without overlap, and `tankrock sweep-merge` joins them. --shard auto \
+reads K/N from a Slurm job array (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT) or, as \
+--shard auto/N, from a Kubernetes Indexed Job (JOB_COMPLETION_INDEX); --emit-sbatch N \
+prints the Slurm job-array script of this very sweep in N shards (README: \"Running a sweep \
+on a cluster\")."
 )]
 pub struct Args {
     /// Model file, e.g. models/lng-51m.toml.
     pub model: PathBuf,
     /// An axis: name=values with values start:end[:step] or a,b,c. Names: amplitude
-    /// (m/s^2), period (s), restitution, uplift_width, friction, scale. Repeatable; the last
-    /// axis varies fastest.
+    /// (m/s^2), period (s), restitution, uplift_width, friction, scale, and record=DIR
+    /// (every .AT2 and .csv file in DIR, sorted by name) or record=FILE,FILE,... (one row
+    /// per record, named by its file name). Repeatable; the last axis varies fastest.
     #[arg(long, value_name = "NAME=VALUES", required = true)]
     pub grid: Vec<String>,
     /// Ground motion: a sine (with --period/--duration) instead of the FE protocol.
@@ -44,9 +49,14 @@ pub struct Args {
     /// Worker threads.
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub jobs: usize,
-    /// Run only shard K of N (1-based), e.g. 2/8.
-    #[arg(long, value_name = "K/N", default_value = "1/1")]
+    /// Run only shard K of N (1-based), e.g. 2/8; `auto` takes K/N from a Slurm job array,
+    /// `auto/N` from a Kubernetes Indexed Job of N completions.
+    #[arg(long, value_name = "K/N|auto|auto/N", default_value = "1/1")]
     pub shard: String,
+    /// Print a Slurm job-array script that runs this sweep (same model, grid and options)
+    /// in N shards and merges them; nothing is run. Submit it with sbatch.
+    #[arg(long, value_name = "N")]
+    pub emit_sbatch: Option<usize>,
     /// Write the CSV here (default: standard output). Rows go to FILE.partial as cases
     /// finish; FILE appears, complete and in case order, only when every case is done.
     #[arg(long, value_name = "FILE")]
@@ -70,7 +80,23 @@ pub struct MergeArgs {
 }
 
 fn parse_shard(s: &str) -> Result<(usize, usize)> {
-    let (k, n) = s.split_once('/').context("--shard must be K/N, e.g. 2/8")?;
+    let s = s.trim();
+    if s == "auto" || s.starts_with("auto/") {
+        let count = match s.strip_prefix("auto/") {
+            None => None,
+            Some(n) => Some(
+                n.trim()
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&n| n > 0)
+                    .with_context(|| format!("--shard {s}: N must be a positive integer"))?,
+            ),
+        };
+        return Ok(sweep::shard_from_env(|k| std::env::var(k).ok(), count)?);
+    }
+    let (k, n) = s
+        .split_once('/')
+        .context("--shard must be K/N (e.g. 2/8), auto or auto/N")?;
     let k: usize = k.trim().parse().context("--shard: K must be an integer")?;
     let n: usize = n.trim().parse().context("--shard: N must be an integer")?;
     if n == 0 || k == 0 || k > n {
@@ -98,6 +124,7 @@ fn write_out(path: &Option<PathBuf>, text: &str) -> Result<()> {
 pub fn run(args: Args) -> Result<u8> {
     let model = super::args::load_model(&args.model)?;
     let mut axes = Vec::new();
+    let mut suite = Vec::new();
     for g in &args.grid {
         let (name, values) = g
             .split_once('=')
@@ -106,7 +133,15 @@ pub fn run(args: Args) -> Result<u8> {
         if axes.iter().any(|a: &Axis| a.param == param) {
             bail!("--grid {name} is given twice");
         }
-        let values = parse_range_or_list(&format!("--grid {name}"), values)?;
+        let values = if param == Param::Record {
+            if args.record.is_some() {
+                bail!("--record and --grid record=... both choose the record: give one");
+            }
+            suite = read_suite(values)?;
+            (0..suite.len()).map(|i| i as f64).collect()
+        } else {
+            parse_range_or_list(&format!("--grid {name}"), values)?
+        };
         axes.push(Axis { param, values });
     }
     let mut extreme = Vec::new();
@@ -134,7 +169,18 @@ pub fn run(args: Args) -> Result<u8> {
     if args.jobs == 0 || args.jobs > 256 {
         bail!("--jobs must be 1..=256, got {}", args.jobs);
     }
+    if let Some(n) = args.emit_sbatch {
+        if n == 0 || n > 10_000 {
+            bail!("--emit-sbatch must be 1..=10000 shards, got {n}");
+        }
+        if n > count {
+            bail!("--emit-sbatch {n}: the grid has only {count} cases; use at most {count} shards");
+        }
+        print!("{}", sbatch_script(n, args.jobs, args.csv.as_deref())?);
+        return Ok(0);
+    }
     let template = match &args.record {
+        _ if !suite.is_empty() => MotionTemplate::Records(suite),
         Some(p) => MotionTemplate::Record(read_record(p, CsvUnit::Mps2, 1.0)?),
         None if args.harmonic => MotionTemplate::Harmonic {
             amplitude: 1.0,
@@ -249,6 +295,124 @@ pub fn run(args: Args) -> Result<u8> {
     std::fs::write(&partial, &text).with_context(|| format!("writing {}", partial.display()))?;
     std::fs::rename(&partial, &out).with_context(|| format!("writing {}", out.display()))?;
     Ok(0)
+}
+
+/// The records of `--grid record=...`: every `.AT2`/`.csv` file of a directory sorted by
+/// name, or a comma-separated list of files, each named by its file name.
+fn read_suite(spec: &str) -> Result<Vec<(String, tankrock::excitation::Record)>> {
+    let spec = spec.trim();
+    let dir = Path::new(spec);
+    let files: Vec<PathBuf> = if dir.is_dir() {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+            .with_context(|| format!("--grid record={spec}: cannot list the directory"))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.is_file()
+                    && p.extension().and_then(|x| x.to_str()).is_some_and(|x| {
+                        x.eq_ignore_ascii_case("at2") || x.eq_ignore_ascii_case("csv")
+                    })
+            })
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            bail!("--grid record={spec}: the directory holds no .AT2 or .csv file");
+        }
+        files
+    } else {
+        spec.split(',').map(|f| PathBuf::from(f.trim())).collect()
+    };
+    let mut suite: Vec<(String, tankrock::excitation::Record)> = Vec::new();
+    for f in files {
+        let name = f
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .with_context(|| format!("--grid record: {} is not a file", f.display()))?;
+        if suite.iter().any(|(n, _)| *n == name) {
+            bail!("--grid record: two records are named {name}; rename one (rows are named by file name)");
+        }
+        let rec = read_record(&f, CsvUnit::Mps2, 1.0)
+            .with_context(|| format!("--grid record: {}", f.display()))?;
+        suite.push((name, rec));
+    }
+    Ok(suite)
+}
+
+/// Quotes `s` for a POSIX shell when it holds anything but plain path characters.
+fn shell_quote(s: &str) -> String {
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+@%".contains(c))
+    {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
+}
+
+/// The Slurm job-array script of the sweep this process was asked to run: the same
+/// command line without `--emit-sbatch`, `--shard`, `--jobs`, `--csv` and `--resume`, run as
+/// `--shard auto` on `n` array tasks of `jobs` CPUs each, each task writing its shard file
+/// (resuming it when the task is requeued), and a last job, after every task succeeded,
+/// merging the shards into `csv`.
+fn sbatch_script(n: usize, jobs: usize, csv: Option<&Path>) -> Result<String> {
+    let exe = std::env::current_exe().context("--emit-sbatch: cannot find this program's path")?;
+    let cwd =
+        std::env::current_dir().context("--emit-sbatch: cannot read the working directory")?;
+    let out = csv.map_or_else(|| PathBuf::from("sweep.csv"), Path::to_path_buf);
+    // The sweep's own arguments, minus the ones the script sets per task.
+    let mut kept = Vec::new();
+    let mut argv = std::env::args().skip(1).peekable();
+    const DROPPED: [&str; 5] = ["--emit-sbatch", "--shard", "--jobs", "--csv", "--resume"];
+    while let Some(a) = argv.next() {
+        let flag = a.split('=').next().unwrap_or("");
+        if DROPPED.contains(&flag) {
+            if !a.contains('=') {
+                argv.next();
+            }
+            continue;
+        }
+        kept.push(shell_quote(&a));
+    }
+    let out_q = shell_quote(&out.display().to_string());
+    let mut s = String::new();
+    use std::fmt::Write as _;
+    let _ = writeln!(s, "#!/bin/bash");
+    let _ = writeln!(s, "# A tankrock sweep as a Slurm job array of {n} shards (written by tankrock --emit-sbatch).");
+    let _ = writeln!(s, "# Submit: sbatch THIS_FILE. Each task runs one shard (--shard auto) into {out_q}.shard-K.csv;");
+    let _ = writeln!(s, "# a requeued task resumes its shard; the merge job joins them into {out_q} once all succeeded.");
+    let _ = writeln!(s, "#SBATCH --job-name=tankrock-sweep");
+    let _ = writeln!(s, "#SBATCH --array=1-{n}");
+    let _ = writeln!(s, "#SBATCH --cpus-per-task={jobs}");
+    let _ = writeln!(
+        s,
+        "#SBATCH --chdir={}",
+        shell_quote(&cwd.display().to_string())
+    );
+    let _ = writeln!(s, "#SBATCH --output=tankrock-sweep-%A_%a.log");
+    let _ = writeln!(s, "#SBATCH --requeue");
+    let _ = writeln!(s, "set -euo pipefail");
+    let _ = writeln!(s, "exe={}", shell_quote(&exe.display().to_string()));
+    let _ = writeln!(s, "out={out_q}");
+    let _ = writeln!(s, "shard=\"$out.shard-$SLURM_ARRAY_TASK_ID.csv\"");
+    let _ = writeln!(s, "if [ \"$SLURM_ARRAY_TASK_ID\" = \"$SLURM_ARRAY_TASK_MIN\" ] && [ \"${{SLURM_RESTART_COUNT:-0}}\" = 0 ]; then");
+    let _ = writeln!(s, "  # The first task (not when requeued) queues the merge, to run once every task succeeded.");
+    let _ = writeln!(
+        s,
+        "  shards=(); for k in $(seq 1 {n}); do shards+=(\"$out.shard-$k.csv\"); done"
+    );
+    let _ = writeln!(
+        s,
+        "  sbatch --job-name=tankrock-merge --dependency=afterok:\"$SLURM_ARRAY_JOB_ID\" \\"
+    );
+    let _ = writeln!(s, "    --output=tankrock-merge-%j.log --wrap \"$(printf '%q ' \"$exe\" sweep-merge --csv \"$out\" \"${{shards[@]}}\")\"");
+    let _ = writeln!(s, "fi");
+    let _ = writeln!(s, "if [ -e \"$shard.partial\" ]; then where=(--resume \"$shard\"); else where=(--csv \"$shard\"); fi");
+    let _ = writeln!(
+        s,
+        "exec \"$exe\" {} --shard auto --jobs \"${{SLURM_CPUS_PER_TASK:-{jobs}}}\" \"${{where[@]}}\"",
+        kept.join(" ")
+    );
+    Ok(s)
 }
 
 /// Runs `cases`, with a progress bar on a terminal; `on_row` gets each finished row.

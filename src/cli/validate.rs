@@ -85,7 +85,10 @@ pub enum Which {
         /// (Housner's rule) under compare/ode/....
         #[arg(long, value_name = "FILE")]
         rrd: Option<PathBuf>,
-        /// One JSON object: {"checks": [...], "theory": [...], "measured": [...]}.
+        /// One JSON object: {"checks": [{"name", "measured", "expected", "error",
+        /// "tolerance", "pass"}], "details": {"r", "theory" and "measured": [{"t",
+        /// "omega_before", "omega_after"}],
+        /// "bounces", "max_slip"}, "settings"}.
         #[arg(long)]
         json: bool,
     },

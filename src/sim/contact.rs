@@ -17,7 +17,9 @@ pub struct ContactReading {
 /// Reads the contact between `body` and `foundation` over the last step of length `dt` (s):
 /// the normal impulses per edge and the vertical force (normal impulses along the manifold
 /// normal divided by `dt`; the friction impulse is not reported by Rapier's
-/// one-per-manifold friction model: the base shear comes from the momentum balance).
+/// one-per-manifold friction model: the base shear comes from the momentum balance). The
+/// edges `excluded` (left, right) were kept out of that step's solver: their manifold points
+/// still hold the impulse of the last step they took part in, which is not read.
 ///
 /// Note: Rapier reports impulses as applied to the pair's first collider, and its contact
 /// points in each collider's local frame; an edge is told by the sign of the point's `x` in
@@ -27,6 +29,7 @@ pub fn read(
     body: ColliderHandle,
     foundation: ColliderHandle,
     dt: f64,
+    excluded: [bool; 2],
 ) -> ContactReading {
     let Some(pair) = narrow.contact_pair(body, foundation) else {
         return ContactReading::default();
@@ -40,6 +43,9 @@ pub fn read(
         for p in &m.points {
             let d = &p.data;
             let local = if body_first { p.local_p1 } else { p.local_p2 };
+            if excluded[usize::from(local.x >= 0.0)] {
+                continue;
+            }
             if local.x < 0.0 {
                 out.normal_left += d.impulse;
             } else {

@@ -49,6 +49,9 @@ pub(super) struct Resolved {
     pub omega_before: f64,
     /// Angular acceleration just after the impact, rad/s^2.
     pub theta_ddot_after: f64,
+    /// The rim points the law sends up (left, right): a rebounding landing point, or the
+    /// old pivot lifting as the body rotates on about the landed edge.
+    pub leaving: [bool; 2],
 }
 
 /// The support state of the contact flags (left, right).
@@ -256,6 +259,7 @@ impl Scene {
             landing,
             omega_before: vel[THETA],
             theta_ddot_after: a_post[THETA],
+            leaving: std::array::from_fn(|i| candidates[i] && r.normal_velocity[i] > tiny),
         }
     }
 }

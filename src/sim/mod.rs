@@ -111,6 +111,9 @@ pub struct Scene {
     hold_until: f64,
     /// Length of the last world step, s (for warm starting).
     last_world_dt: f64,
+    /// The edges kept out of the solver in the last world step (left, right).
+    excluded: [bool; 2],
+
     /// Which rim points are on the ground (left, right): see [`Scene::update_contact`].
     touching: [bool; 2],
     /// Normal force of each edge over the last two steps (older, newer), N.
@@ -129,7 +132,44 @@ pub struct Scene {
 impl Scene {
     /// Builds the scene with the body at `init` (a non-zero rotation tilts it about the edge
     /// it pivots on: positive about the left edge).
+    ///
+    /// A body released tilted starts with its velocities moved back by half a step of its
+    /// initial acceleration. Rapier's symplectic Euler is the leapfrog scheme with the stored
+    /// velocity at the middle of the last step (`v(t - dt/2)`, which is how the probes read
+    /// it); a velocity given at `t = 0` and stored as it is would put the whole motion half a
+    /// step ahead, a first-order error of `dt / 2` in every event time (measured on the
+    /// Housner block at dt 2e-4: the first impact 0.0137 % early, 96 us of 0.698 s). The
+    /// initial acceleration is read from one step of an identical scene.
     pub fn new(
+        mech: &Mechanism,
+        ground: &GroundMotion,
+        settings: &SimSettings,
+        init: InitialState,
+    ) -> Result<Self, SimError> {
+        let mut scene = Self::build(mech, ground, settings, init)?;
+        if init.theta != 0.0 && !settings.anchored {
+            let mut trial = Self::build(mech, ground, settings, init)?;
+            trial.step()?;
+            let handles = std::iter::once(scene.body).chain(scene.osc);
+            for h in handles.collect::<Vec<_>>() {
+                let (v1, w1) = {
+                    let b = &trial.world.bodies[h];
+                    (b.linvel(), b.angvel())
+                };
+                let b = &mut scene.world.bodies[h];
+                let (v0, w0) = (b.linvel(), b.angvel());
+                b.set_linvel(v0 - 0.5 * (v1 - v0), true);
+                b.set_angvel(w0 - 0.5 * (w1 - w0), true);
+            }
+            scene.prev_omega = scene.world.bodies[scene.body].angvel().z;
+            scene.prev_osc_vx = scene.osc_vx();
+            scene.prev_momentum_x = scene.momentum_x();
+        }
+        Ok(scene)
+    }
+
+    /// The scene at `init`, velocities as given (see [`Scene::new`]).
+    fn build(
         mech: &Mechanism,
         ground: &GroundMotion,
         settings: &SimSettings,
@@ -337,6 +377,8 @@ impl Scene {
             },
             hold_until: 0.0,
             last_world_dt: settings.dt,
+            excluded: [false; 2],
+
             force_history: [[0.0; 2]; 2],
             unloaded_at: [None, None],
             lifted_at: [None, None],
@@ -462,13 +504,16 @@ impl Scene {
                 if d.tau > 1e-12 * dt {
                     self.world_step(d.tau, lifted);
                 }
-                self.resolved = Some(self.resolve(d, self.touching));
+                let r = self.resolve(d, self.touching);
+                self.resolved = Some(r);
                 let rest = dt - d.tau;
                 // The landed edges stay out of the solver for the rest of the step: the law
                 // has resolved the impact, the contact is to add nothing to it (measured: a
                 // rebounding corner left in lost 7 % of its speed to the solver in that step).
+                // So do the points the law sends up (see `update_contact`).
+                let out: [bool; 2] = std::array::from_fn(|i| lifted[i] || r.leaving[i]);
                 if rest > 1e-12 * dt {
-                    self.world_step(rest, lifted);
+                    self.world_step(rest, out);
                 }
                 rest.max(1e-12 * dt)
             }
@@ -484,6 +529,7 @@ impl Scene {
             self.body_collider,
             self.foundation_collider,
             last,
+            self.excluded,
         );
         self.update_contact(dt, last);
         if held {
@@ -530,6 +576,13 @@ impl Scene {
     /// gravity ramp, nothing has left the ground). The time it left is the time its force
     /// reached zero, interpolated on the last two steps' forces (and not before an impact in
     /// the step, which is what unloads it).
+    ///
+    /// A point the impact law sends up (the old pivot, a rebound) has left at the impact,
+    /// wherever it is: it stays out of the solver until it lands again. Left in, a point
+    /// still inside the soft contact's rest penetration (0.1-0.3 um) is pushed out by the
+    /// solver's position correction: measured on the 2DOF model at dt 1e-4 (3 m/s^2, first
+    /// landing 0.7298 s), a 63 N s impulse on the old pivot in the next step doubled the
+    /// rotation rate and started a hop.
     fn update_contact(&mut self, dt: f64, last: f64) {
         let t = self.t;
         let t_impact = self.resolved.map(|r| t - dt + r.tau);
@@ -542,7 +595,12 @@ impl Scene {
         for i in 0..2 {
             let [older, newer] = self.force_history[i];
             let landed = self.resolved.is_some_and(|r| r.landing[i]);
-            if force[i] > 0.0 {
+            let leaving = self.resolved.is_some_and(|r| r.leaving[i]);
+            if leaving {
+                self.touching[i] = false;
+                self.unloaded_at[i] = None;
+                self.lifted_at[i] = t_impact;
+            } else if force[i] > 0.0 {
                 self.touching[i] = true;
                 self.unloaded_at[i] = None;
             } else if self.touching[i] || landed {
@@ -583,6 +641,7 @@ impl Scene {
                 dt / self.last_world_dt
             };
         self.last_world_dt = dt;
+        self.excluded = lifted;
         if lifted.iter().any(|&l| l) {
             let hooks = landing::LiftedEdges {
                 body_collider: self.body_collider,

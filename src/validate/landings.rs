@@ -318,6 +318,11 @@ pub struct Agreement {
 /// integration under the ground motion scaled by `1 +- HORIZON_PERTURBATION` moves by more
 /// than `HORIZON_SPREAD` (or whose count or edge it changes). Past it a 10 ppm change of the
 /// input changes the landing sequence: no engine can be asked to follow the reference there.
+/// The window ends before that landing by the distance the perturbation moved it, and no later
+/// than halfway from the last predictable landing: an engine's version of an unpredictable
+/// landing is not counted because it came early (measured: FE e = 0.7 at dt 1e-4, the
+/// reference's landing at 3.7940 s moves to 3.7845 s at +10 ppm and vanishes at -10 ppm;
+/// Rapier has it at 3.7729 s, which a window ending at 3.7940 s counted as an extra landing).
 #[allow(clippy::too_many_arguments)]
 pub fn agreement(
     m: &Mechanism,
@@ -363,8 +368,23 @@ pub fn agreement(
                     .get(*i)
                     .is_none_or(|q| q.edge != l.edge || (q.t - l.t).abs() > HORIZON_SPREAD)
             });
-        if let Some((_, l)) = moved {
-            t1 = l.t - 1e-9;
+        if let Some((i, l)) = moved {
+            // The window ends before that landing by as much as the perturbation moved it
+            // (it is uncertain by that much in any engine), and at most halfway from the last
+            // predictable landing (when the perturbation removed it or changed its edge).
+            let prev = if i == 0 {
+                t0
+            } else {
+                o.events.landings[i - 1].t.max(t0)
+            };
+            let spread = p
+                .events
+                .landings
+                .get(i)
+                .filter(|q| q.edge == l.edge)
+                .map_or(f64::INFINITY, |q| (q.t - l.t).abs());
+            let end = (0.5 * (prev + l.t)).min(l.t - spread).max(prev + 1e-9);
+            t1 = t1.min(end);
             horizon = true;
         }
     }

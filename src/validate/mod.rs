@@ -504,8 +504,14 @@ pub fn energy_drift(
     for _ in 0..steps {
         scene.step()?;
         let down = scene.touching();
+        // A landing is an impact the stage resolved in the step, or (with the solver's own
+        // impacts) an edge that came down: an elastic landing's rebound can leave the edge
+        // in the air again by the step's end.
+        let resolved = scene
+            .last_impact()
+            .map_or([false; 2], |(_, landing, _, _)| landing);
         for k in 0..2 {
-            if !was_down[k] && down[k] {
+            if resolved[k] || (!was_down[k] && down[k]) {
                 count += 1;
             }
         }
