@@ -275,7 +275,7 @@ def main():
               f" {1e3 * w['cpu_free']:>9.1f} {100 * w['base']:>9.4f}% {1e3 * w['cpu_base']:>9.1f}")
     peers = [w for w in rows if w["name"].startswith("mujoco")]
     for w in rows:
-        if not w["name"].endswith("(default)") or not peers:
+        if not w["name"].startswith("tankrock") or not peers:
             continue
         errors = ("first", "worst", "base")
         # The cheapest MuJoCo setting at least as accurate on every measure; failing that,
@@ -287,7 +287,7 @@ def main():
         else:
             p = min(peers, key=lambda p: max(p[k] / w[k] for k in errors))
             how = "no MuJoCo setting above is as accurate; against its most accurate"
-        print(f"{w['name']}: CPU ratio {(w['cpu_free'] + w['cpu_base']) / (p['cpu_free'] + p['cpu_base']):.2f} "
+        print(f"{w['name']} dt {w['dt']:.0e}: CPU ratio {(w['cpu_free'] + w['cpu_base']) / (p['cpu_free'] + p['cpu_base']):.2f} "
               f"(free {w['cpu_free'] / p['cpu_free']:.2f}, base {w['cpu_base'] / p['cpu_base']:.2f}) "
               f"against {p['name']} dt {p['dt']:.0e}: {how}")
 
