@@ -337,6 +337,20 @@ fn validate_all_passes_and_prints_json() {
     }
 }
 
+/// The longer step the benchmarks quote (`bench --dt 1e-4`, `bench/peers`) is certified by the
+/// same suite: every check of `validate all` holds at dt 1e-4 s too (tests/README.md,
+/// "Longer steps", lists the one test that does not).
+#[test]
+fn validate_all_holds_at_dt_1e_4() {
+    let out = tankrock(&["validate", "all", "--dt", "1e-4", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["settings"]["dt"], 1e-4, "{}", v["settings"]);
+    let checks = v["checks"].as_array().unwrap();
+    let failed: Vec<_> = checks.iter().filter(|c| c["pass"] != true).collect();
+    assert!(failed.is_empty(), "failed checks at dt 1e-4: {failed:?}");
+    assert_eq!(out.status.code(), Some(0));
+}
+
 fn temp_dir(tag: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("tankrock-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -66,6 +66,10 @@ check fails."
 pub struct Args {
     #[command(subcommand)]
     pub which: Which,
+    /// Rapier time step of every check, s (default: the scene's, 5e-5 s). `validate all --dt
+    /// 1e-4` is how a longer step is certified (tests/README.md, "Longer steps").
+    #[arg(long, value_name = "S", global = true)]
+    pub dt: Option<f64>,
 }
 
 /// The validation suites.
@@ -373,9 +377,8 @@ fn core_checks(models: &std::path::Path, s: &SimSettings) -> Result<Vec<Check>> 
     ])
 }
 
-fn sweep(models: &std::path::Path) -> Result<()> {
+fn sweep(models: &std::path::Path, base: SimSettings) -> Result<()> {
     use tankrock::sim::ContactGeometry;
-    let base = SimSettings::default();
     let mut rows: Vec<(String, SimSettings)> = vec![("defaults".into(), base)];
     for dt in [2e-4, 1e-4, 2.5e-5] {
         rows.push((format!("dt {dt:e}"), SimSettings { dt, ..base }));
@@ -551,7 +554,13 @@ fn print_table(checks: &[Check]) {
 
 /// Runs the command; returns the exit code (1 when a check fails).
 pub fn run(args: Args) -> Result<u8> {
-    let s = SimSettings::default();
+    let mut s = SimSettings::default();
+    if let Some(dt) = args.dt {
+        if !(dt.is_finite() && dt > 0.0 && dt <= 1e-3) {
+            anyhow::bail!("--dt must be in (0, 1e-3] s, got {dt}");
+        }
+        s.dt = dt;
+    }
     let (checks, extra, json_out) = match args.which {
         Which::Housner {
             block,
@@ -624,7 +633,7 @@ pub fn run(args: Args) -> Result<u8> {
             (c, e, json)
         }
         Which::Sweep { models } => {
-            sweep(&models)?;
+            sweep(&models, s)?;
             return Ok(0);
         }
         Which::All { models, json } => {
