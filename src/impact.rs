@@ -31,7 +31,7 @@ use crate::probe::Edge;
 pub const REST_SPEED: f64 = 1e-4;
 /// Flight time of a rebound below which the rim point stays on the ground, s: ends a
 /// geometric (Zeno) sequence of ever shorter rebounds at a time scale both engines resolve
-/// (20 Rapier steps at the default 5e-5 s; the direct integration resolves any).
+/// (10 Rapier steps at the default 1e-4 s; the direct integration resolves any).
 pub const REST_TIME: f64 = 1e-3;
 
 /// The coefficients of the law.

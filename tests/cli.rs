@@ -337,17 +337,17 @@ fn validate_all_passes_and_prints_json() {
     }
 }
 
-/// The longer step the benchmarks quote (`bench --dt 1e-4`, `bench/peers`) is certified by the
-/// same suite: every check of `validate all` holds at dt 1e-4 s too (tests/README.md,
-/// "Longer steps", lists the one test that does not).
+/// The default step (1e-4 s) is the longest at which the suite holds; it holds at half of
+/// it too (the default of the first builds), so the results are converged in the step and
+/// not tuned to one value of it (tests/README.md, "Longer steps").
 #[test]
-fn validate_all_holds_at_dt_1e_4() {
-    let out = tankrock(&["validate", "all", "--dt", "1e-4", "--json"]);
+fn validate_all_holds_at_half_the_default_step() {
+    let out = tankrock(&["validate", "all", "--dt", "5e-5", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["settings"]["dt"], 1e-4, "{}", v["settings"]);
+    assert_eq!(v["settings"]["dt"], 5e-5, "{}", v["settings"]);
     let checks = v["checks"].as_array().unwrap();
     let failed: Vec<_> = checks.iter().filter(|c| c["pass"] != true).collect();
-    assert!(failed.is_empty(), "failed checks at dt 1e-4: {failed:?}");
+    assert!(failed.is_empty(), "failed checks at dt 5e-5: {failed:?}");
     assert_eq!(out.status.code(), Some(0));
 }
 

@@ -85,7 +85,7 @@ fn tank_recording_reads_back_with_footer_paths_counts_and_the_comparison_in_fron
     let back = recording::verify(&path).unwrap();
     assert_eq!(back, summary);
     assert!(back.has_footer, "no RRD footer");
-    // 2.5 s at dt 5e-5 s = 50 001 samples, down-sampled by 40 to 500 Hz: 1251 rows.
+    // 2.5 s at 500 Hz (the steps down-sampled to the recording rate): 1251 rows.
     let expected = 1251;
     let mut series = vec![
         "/angular_acceleration/estimate".to_string(),

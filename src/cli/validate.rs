@@ -66,8 +66,9 @@ check fails."
 pub struct Args {
     #[command(subcommand)]
     pub which: Which,
-    /// Rapier time step of every check, s (default: the scene's, 5e-5 s). `validate all --dt
-    /// 1e-4` is how a longer step is certified (tests/README.md, "Longer steps").
+    /// Rapier time step of every check, s (default: the scene's, 1e-4 s). `validate all --dt
+    /// 5e-5` checks a shorter one, `--dt 2e-4` shows what a longer one misses
+    /// (tests/README.md, "Longer steps").
     #[arg(long, value_name = "S", global = true)]
     pub dt: Option<f64>,
 }
@@ -380,7 +381,7 @@ fn core_checks(models: &std::path::Path, s: &SimSettings) -> Result<Vec<Check>> 
 fn sweep(models: &std::path::Path, base: SimSettings) -> Result<()> {
     use tankrock::sim::ContactGeometry;
     let mut rows: Vec<(String, SimSettings)> = vec![("defaults".into(), base)];
-    for dt in [2e-4, 1e-4, 2.5e-5] {
+    for dt in [2e-4, 5e-5, 2.5e-5] {
         rows.push((format!("dt {dt:e}"), SimSettings { dt, ..base }));
     }
     rows.push((

@@ -29,6 +29,20 @@ use crate::mechanism::OscillatorMode;
 use crate::planar::{self, Gen, Loading, Support3, Q, THETA, X, Y};
 use crate::probe::Edge;
 
+/// Steps for which a body the impact law has brought to a dead stop (both rim points at rest
+/// on the ground) is kept at rest, unless the held state needs the ground to pull first.
+///
+/// The warm start of the steps after an impact carries the contact's load distribution from
+/// before it (all of it on the old pivot); pinned for a few steps, Rapier's contact shares the
+/// load out before the body can move on it. Measured on the paper's tank at dt 1e-4 s (FE,
+/// the dead stop on the right edge at 2.0476 s): without it the old pivot pushed the tank off
+/// the landed edge (left contact 4.98e8 N against its 2.73e8 N share), the edge chattered for
+/// 0.8 ms and a re-landing started a 2 ms hop; the second uplift came out 1.05 % off the
+/// direct integration. Every check and test holds with 2 to 4 steps at dt 5e-5 and 1e-4 s;
+/// 1 step is too few at 1e-4 s, and 1 ms (10 steps there) delays a landing under El Centro by
+/// 2.1 ms (`tests/README.md`, "Longer steps").
+pub const DEAD_STOP_HOLD_STEPS: f64 = 3.0;
+
 /// A landing the stage will resolve in this step.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Due {
@@ -127,6 +141,22 @@ impl Scene {
             _ => (0.0, 0.0),
         };
         ([o.x - dx, o.y, theta, qq], [v_o.0, v_o.1, w, qd])
+    }
+
+    /// Whether the body at rest on both edges would need the ground to pull on one of them now
+    /// (the held state's normal forces, [`planar::dynamics`]): a dead-stop hold ends there, as
+    /// the direct integration's held phase does at its onset event.
+    pub(super) fn held_needs_tension(&self) -> bool {
+        let (pos, vel) = self.generalized();
+        let load = self.loading(&pos);
+        let d = planar::dynamics(
+            &self.mech,
+            Support3::Held,
+            &load,
+            &pos,
+            &[0.0, 0.0, 0.0, vel[Q]],
+        );
+        !(d.normal_left > 0.0 && d.normal_right > 0.0)
     }
 
     /// Keeps the body at rest on both edges (during [`Scene::hold_until`]): its velocity is set
@@ -253,6 +283,10 @@ impl Scene {
             // A rebound sequence replaced by its limit: the body stays at rest on both edges
             // until the sequence would have died out.
             self.hold_until = self.t + due.tau + r.settles_in;
+        }
+        if after == Support3::Held {
+            // A dead stop: see `DEAD_STOP_HOLD_STEPS`.
+            self.rest_until = self.t + due.tau + DEAD_STOP_HOLD_STEPS * self.settings.dt;
         }
         Resolved {
             tau: due.tau,

@@ -38,6 +38,7 @@
 
 mod contact;
 mod landing;
+pub use landing::DEAD_STOP_HOLD_STEPS;
 mod settings;
 
 pub use settings::{ContactGeometry, Frame, ImpactMode, SimSettings};
@@ -109,6 +110,9 @@ pub struct Scene {
     /// The body is kept at rest on both edges until this time, s (the end of a rebound
     /// sequence the impact law replaced by its limit).
     hold_until: f64,
+    /// After a dead stop the body is kept at rest on both edges until this time, s, or until
+    /// the held state needs the ground to pull ([`landing::DEAD_STOP_HOLD_STEPS`]).
+    rest_until: f64,
     /// Length of the last world step, s (for warm starting).
     last_world_dt: f64,
     /// The edges kept out of the solver in the last world step (left, right).
@@ -376,6 +380,7 @@ impl Scene {
                 [true, true]
             },
             hold_until: 0.0,
+            rest_until: 0.0,
             last_world_dt: settings.dt,
             excluded: [false; 2],
 
@@ -486,7 +491,10 @@ impl Scene {
         let spring = self.spring_state();
         self.apply_forces(spring);
         self.resolved = None;
-        let held = self.t < self.hold_until;
+        if self.t < self.rest_until && self.held_needs_tension() {
+            self.rest_until = self.t;
+        }
+        let held = self.t < self.hold_until || self.t < self.rest_until;
         if held {
             self.hold_at_rest();
         }

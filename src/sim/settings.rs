@@ -51,7 +51,9 @@ pub enum Frame {
 /// accuracy comes from a short `dt` with `substeps = 1` rather than from substeps.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimSettings {
-    /// Time step, s.
+    /// Time step, s. The default 1e-4 s is the longest at which `validate all` and every
+    /// test hold (at 2e-4 s the tank's e = 0.7 rebound train departs from the direct
+    /// integration: `tests/README.md`, "Longer steps").
     pub dt: f64,
     /// Solver substeps per step (`num_solver_iterations`).
     pub substeps: usize,
@@ -85,7 +87,7 @@ pub struct SimSettings {
 impl Default for SimSettings {
     fn default() -> Self {
         SimSettings {
-            dt: 5e-5,
+            dt: 1e-4,
             substeps: 1,
             pgs_iterations: 1,
             contact_hz: 1000.0,
