@@ -285,7 +285,7 @@ def main():
             p = min(as_good, key=lambda p: p["cpu_free"] + p["cpu_base"])
             how = "the cheapest MuJoCo setting as accurate on all three measures"
         else:
-            p = min(peers, key=lambda p: max(p[k] / w[k] for k in errors))
+            p = min(peers, key=lambda p: max(p[k] / max(w[k], 1e-12) for k in errors))
             how = "no MuJoCo setting above is as accurate; against its most accurate"
         print(f"{w['name']} dt {w['dt']:.0e}: CPU ratio {(w['cpu_free'] + w['cpu_base']) / (p['cpu_free'] + p['cpu_base']):.2f} "
               f"(free {w['cpu_free'] / p['cpu_free']:.2f}, base {w['cpu_base'] / p['cpu_base']:.2f}) "
