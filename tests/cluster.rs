@@ -367,6 +367,15 @@ fn a_suite_of_records_is_one_sweep_axis() {
     let out = tankrock(&a, &[]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no .AT2 or .csv"));
+    // A missing file is named once, with the reader's cause.
+    let missing = dir.join("missing.AT2");
+    let g = format!("record={}", missing.display());
+    let mut a = base.to_vec();
+    a.extend(["--grid", &g]);
+    let out = tankrock(&a, &[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(err.matches("missing.AT2").count(), 1, "{err}");
     let mut a = base.to_vec();
     let f = suite.join("a-weak.csv");
     a.extend(["--grid", &grid, "--record", f.to_str().unwrap()]);

@@ -173,10 +173,11 @@ fn tank_events_agree_under_the_fe_protocol() {
 /// landing and shifted every later one.
 ///
 /// Why 2 ms and not the FE protocol's 1 ms: Rapier's onsets come 0.04-0.13 ms after the
-/// exact moment balance (its contact force is read from the step's impulses), but the
-/// record has slow zero crossings of that balance: at 5.655 s the lag is 0.44 ms, and the
-/// landing that ends that uplift (5.765 s, at 2.2e-3 rad/s) comes 1.02 ms early. The other
-/// ten landings agree within 0.14 ms.
+/// exact moment balance (its contact force is read from the step's impulses), and the
+/// record has slow zero crossings of that balance, where a small lag moves the landing that
+/// ends the uplift by more: at the first builds' dt 5e-5 s the onset at 5.655 s lagged
+/// 0.44 ms and the landing at 5.765 s (2.2e-3 rad/s) came 1.02 ms early. Measured at the
+/// default dt 1e-4 s with the dead-stop hold: all eleven landings within 0.08 ms.
 #[test]
 fn tank_landings_agree_under_el_centro() {
     let m = Mechanism::tank(

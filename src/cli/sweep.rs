@@ -330,8 +330,7 @@ fn read_suite(spec: &str) -> Result<Vec<(String, tankrock::excitation::Record)>>
         if suite.iter().any(|(n, _)| *n == name) {
             bail!("--grid record: two records are named {name}; rename one (rows are named by file name)");
         }
-        let rec = read_record(&f, CsvUnit::Mps2, 1.0)
-            .with_context(|| format!("--grid record: {}", f.display()))?;
+        let rec = read_record(&f, CsvUnit::Mps2, 1.0).context("--grid record")?;
         suite.push((name, rec));
     }
     Ok(suite)

@@ -117,7 +117,6 @@ pub struct Scene {
     last_world_dt: f64,
     /// The edges kept out of the solver in the last world step (left, right).
     excluded: [bool; 2],
-
     /// Which rim points are on the ground (left, right): see [`Scene::update_contact`].
     touching: [bool; 2],
     /// Normal force of each edge over the last two steps (older, newer), N.
@@ -383,7 +382,6 @@ impl Scene {
             rest_until: 0.0,
             last_world_dt: settings.dt,
             excluded: [false; 2],
-
             force_history: [[0.0; 2]; 2],
             unloaded_at: [None, None],
             lifted_at: [None, None],
