@@ -303,6 +303,19 @@ pub fn read_partial(
         None => return Err("it holds no header".into()),
     }
     let mut rows = std::collections::BTreeMap::new();
+    for (idx, line) in indexed_rows(lines, "line ")? {
+        rows.insert(idx, line.to_string());
+    }
+    Ok(rows)
+}
+
+/// The non-empty rows after a header with their case index (the first cell); `at` prefixes
+/// the line number in the error of a row without one.
+fn indexed_rows<'a>(
+    lines: impl Iterator<Item = &'a str>,
+    at: &str,
+) -> Result<Vec<(usize, &'a str)>, String> {
+    let mut out = Vec::new();
     for (k, line) in lines.enumerate() {
         if line.trim().is_empty() {
             continue;
@@ -311,10 +324,10 @@ pub fn read_partial(
             .split(',')
             .next()
             .and_then(|c| c.parse().ok())
-            .ok_or_else(|| format!("line {}: no case index", k + 2))?;
-        rows.insert(idx, line.to_string());
+            .ok_or_else(|| format!("{at}{}: no case index", k + 2))?;
+        out.push((idx, line));
     }
-    Ok(rows)
+    Ok(out)
 }
 
 fn run_case(
@@ -426,17 +439,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, String> {
             }
             _ => {}
         }
-        for (i, line) in lines.enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            let idx: usize = line
-                .split(',')
-                .next()
-                .and_then(|c| c.parse().ok())
-                .ok_or_else(|| format!("{name}:{}: no case index", i + 2))?;
-            rows.push((idx, line));
-        }
+        rows.extend(indexed_rows(lines, &format!("{name}:"))?);
     }
     rows.sort_by_key(|r| r.0);
     for w in rows.windows(2) {
