@@ -12,7 +12,7 @@ mod common;
 
 use tankrock::events::Events;
 use tankrock::excitation::GroundMotion;
-use tankrock::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
+use tankrock::mechanism::{InitialState, Mechanism};
 use tankrock::model::BlockModel;
 use tankrock::ode::{self, OdeSettings};
 use tankrock::probe::Edge;
@@ -146,15 +146,7 @@ fn housner_block_events_agree() {
 
 #[test]
 fn tank_events_agree_under_the_fe_protocol() {
-    let m = Mechanism::tank(
-        &common::tank(),
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .unwrap();
+    let m = common::tank_analogue(true);
     let (r, o) = both(
         &m,
         &GroundMotion::fe_protocol(1.0),
@@ -180,23 +172,8 @@ fn tank_events_agree_under_the_fe_protocol() {
 /// default dt 1e-4 s with the dead-stop hold: all eleven landings within 0.08 ms.
 #[test]
 fn tank_landings_agree_under_el_centro() {
-    let m = Mechanism::tank(
-        &common::tank(),
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .unwrap();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("models/records/elcentro-1940-180.AT2");
-    let rec = tankrock::excitation::read_record(
-        &path,
-        tankrock::excitation::AccelUnit::MetresPerSecondSquared,
-    )
-    .unwrap()
-    .scaled(2.0);
+    let m = common::tank_analogue(true);
+    let rec = common::el_centro(2.0);
     let a = tankrock::validate::landings::agreement(
         &m,
         &GroundMotion::Record(rec),
@@ -244,23 +221,8 @@ fn tank_landings_agree_under_el_centro() {
 /// shorter flights spread it to 4.1 ms (measured) by its last bounce at 2.598 s.
 #[test]
 fn tank_rebound_trains_agree_under_el_centro() {
-    let m = Mechanism::tank(
-        &common::tank(),
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .unwrap();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("models/records/elcentro-1940-180.AT2");
-    let rec = tankrock::excitation::read_record(
-        &path,
-        tankrock::excitation::AccelUnit::MetresPerSecondSquared,
-    )
-    .unwrap()
-    .scaled(2.0);
+    let m = common::tank_analogue(true);
+    let rec = common::el_centro(2.0);
     let a = tankrock::validate::landings::agreement(
         &m,
         &GroundMotion::Record(rec),

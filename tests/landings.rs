@@ -18,7 +18,7 @@
 mod common;
 
 use tankrock::excitation::GroundMotion;
-use tankrock::mechanism::{Mechanism, OscillatorMode, TankOptions};
+use tankrock::mechanism::Mechanism;
 use tankrock::sim::SimSettings;
 use tankrock::validate::landings::{self, GridRow};
 
@@ -88,15 +88,7 @@ fn twodof_landings_follow_the_direct_integration() {
 
 #[test]
 fn tank_landings_follow_the_direct_integration_and_the_law() {
-    let m = Mechanism::tank(
-        &common::tank(),
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load: true,
-        },
-    )
-    .unwrap();
+    let m = common::tank_analogue(true);
     for e in [0.0, 0.3, 0.7] {
         let window = |ev: &tankrock::events::Events| {
             let t0 = ev.onset.map_or(0.0, |o| o.t);

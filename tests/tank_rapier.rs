@@ -5,20 +5,12 @@ mod common;
 
 use tankrock::excitation::GroundMotion;
 use tankrock::magnification::Sdof;
-use tankrock::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
+use tankrock::mechanism::{InitialState, Mechanism};
 use tankrock::ode::{self, OdeSettings};
 use tankrock::sim::{self, SimSettings};
 
 fn analogue(pivot_load: bool) -> Mechanism {
-    Mechanism::tank(
-        &common::tank(),
-        &TankOptions {
-            uplift_width: 0.04,
-            mode: OscillatorMode::Horizontal,
-            pivot_load,
-        },
-    )
-    .unwrap()
+    common::tank_analogue(pivot_load)
 }
 
 /// With the tank anchored, the bulging mass on its spring is the SDOF oscillator of Fig. 9:

@@ -225,6 +225,7 @@ fn sweep_throughput(
                 &|_, _| {},
             )?;
             let seconds = t0.elapsed().as_secs_f64();
+            // A failed case's row ends with its quoted error (the last column).
             if let Some(bad) = rows.iter().find(|r| r.ends_with('"')) {
                 anyhow::bail!("a benchmark case failed: {bad}");
             }

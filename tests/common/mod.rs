@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use tankrock::excitation::{self, AccelUnit, Record};
+use tankrock::mechanism::{Mechanism, OscillatorMode, TankOptions};
 use tankrock::model::{self, Model, TankModel, TwoDofModel};
 
 /// Loads a bundled model file.
@@ -19,6 +21,28 @@ pub fn tank() -> TankModel {
         Model::Tank(t) => t,
         _ => panic!("lng-51m.toml is not a tank"),
     }
+}
+
+/// The paper's tank as the simulated analogue: 4 % uplift width, horizontal bulging mass,
+/// with or without the pivot load.
+pub fn tank_analogue(pivot_load: bool) -> Mechanism {
+    Mechanism::tank(
+        &tank(),
+        &TankOptions {
+            uplift_width: 0.04,
+            mode: OscillatorMode::Horizontal,
+            pivot_load,
+        },
+    )
+    .expect("uplift width 0.04 is tabulated in lng-51m.toml")
+}
+
+/// The bundled El Centro 1940 record, scaled by `scale`.
+pub fn el_centro(scale: f64) -> Record {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/records/elcentro-1940-180.AT2");
+    excitation::read_record(&path, AccelUnit::MetresPerSecondSquared)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scaled(scale)
 }
 
 /// The 2DOF model.
