@@ -37,6 +37,10 @@ pub struct Args {
     /// Directory holding lng-51m.toml and twodof.toml.
     #[arg(long, value_name = "DIR", default_value = "models")]
     pub models: PathBuf,
+    /// Print where a step of the tank scene goes instead (our phases and Rapier's stages, us
+    /// per step); needs a build with `--features profile`.
+    #[arg(long)]
+    pub profile: bool,
     /// Print one JSON object: {"dt", "steps", "cases": [{"name", "steps_per_s",
     /// "realtime_factor", "overhead_ratio"}], "sweeps": [{"engine", "jobs", "cases",
     /// "cases_per_s", "s_per_1000_cases"}]}.
@@ -105,6 +109,10 @@ pub fn run(args: Args) -> Result<u8> {
         ),
     ];
     let steps = (args.seconds / settings.dt).round() as usize;
+    if args.profile {
+        let (_, mech, ground) = &cases[0];
+        return step_profile(mech, ground, &settings, steps, args.json);
+    }
     let mut rows = Vec::new();
     for (name, mech, ground) in &cases {
         let mut ours = Scene::new(mech, ground, &settings, InitialState::default())?;
@@ -245,4 +253,67 @@ fn sweep_throughput(
         }
     }
     Ok(out)
+}
+
+/// `--profile`: the tank scene stepped `steps` times, its wall time by phase.
+fn step_profile(
+    mech: &Mechanism,
+    ground: &GroundMotion,
+    settings: &SimSettings,
+    steps: usize,
+    json: bool,
+) -> Result<u8> {
+    if !cfg!(feature = "profile") {
+        anyhow::bail!(
+            "--profile needs the step timers, which this build leaves out: run `cargo run --release --features profile -- bench --profile`"
+        );
+    }
+    let mut scene = Scene::new(mech, ground, settings, InitialState::default())?;
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        scene.step()?;
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let p = *scene.profile();
+    let r = p.rapier;
+    let per_step = |s: f64| 1e6 * s / p.steps as f64;
+    let rows: [(&str, f64); 15] = [
+        ("ours: forces (spring, ground, pivot load)", p.forces_s),
+        ("ours: holds and landing check", p.landing_check_s),
+        ("ours: impact law", p.impact_s),
+        ("ours: contact reading and states", p.contact_s),
+        ("ours: probes and checks", p.probe_s),
+        ("Rapier world steps", p.world_s),
+        ("  user changes", r.user_changes_s),
+        ("  broad phase", r.broad_phase_s),
+        ("  narrow phase", r.narrow_phase_s),
+        ("  islands and contact graph", r.islands_s),
+        ("  solver", r.solver_s),
+        ("  position update", r.update_s),
+        ("  CCD", r.ccd_s),
+        ("  Rapier's step timer", r.step_s),
+        (
+            "  world step outside Rapier's step timer",
+            p.world_s - r.step_s,
+        ),
+    ];
+    if json {
+        outln!(
+            "{}",
+            json!({"dt": settings.dt, "steps": p.steps, "wall_s": wall, "profile": p})
+        );
+        return Ok(0);
+    }
+    outln!(
+        "tank scene (FE protocol), {} steps of dt = {} s: {:.3} us a step, {:.1}x real time (timers included)",
+        p.steps,
+        settings.dt,
+        1e6 * wall / p.steps as f64,
+        p.steps as f64 * settings.dt / wall
+    );
+    outln!("{:<44} {:>10} {:>8}", "phase", "us/step", "share");
+    for (name, s) in rows {
+        outln!("{name:<44} {:>10.3} {:>7.1}%", per_step(s), 100.0 * s / wall);
+    }
+    Ok(0)
 }

@@ -39,8 +39,10 @@
 mod contact;
 mod landing;
 pub use landing::DEAD_STOP_HOLD_STEPS;
+mod profile;
 mod settings;
 
+pub use profile::{RapierStages, StepProfile};
 pub use settings::{ContactGeometry, Frame, ImpactMode, SimSettings};
 
 use rapier3d_f64::prelude::*;
@@ -164,6 +166,8 @@ pub struct Scene {
     contact: ContactReading,
     /// The impact the stage resolved in the last step, if any.
     resolved: Option<landing::Resolved>,
+    /// Wall time by phase (timed only with the `profile` feature).
+    profile: StepProfile,
 }
 
 impl Scene {
@@ -419,6 +423,7 @@ impl Scene {
             lifted_at: [None, None],
             contact: ContactReading::default(),
             resolved: None,
+            profile: StepProfile::default(),
         };
         scene.prev_osc_vx = scene.osc_vx();
         scene.prev_slosh_vx = scene.slosh_vx();
@@ -456,6 +461,12 @@ impl Scene {
     /// Vertical velocity of the body's centre of mass, m/s.
     pub fn body_velocity_y(&self) -> f64 {
         self.world.bodies[self.body].linvel().y
+    }
+
+    /// Wall time of the steps so far by phase (all zero unless built with the `profile`
+    /// feature: [`StepProfile`]).
+    pub fn profile(&self) -> &StepProfile {
+        &self.profile
     }
 
     /// Current simulated time, s.
@@ -541,8 +552,10 @@ impl Scene {
     /// at the contact ([`landing`]).
     pub fn step(&mut self) -> Result<Sample, SimError> {
         let dt = self.settings.dt;
+        let mut laps = profile::Laps::start();
         let spring = self.spring_state();
         self.apply_forces(spring);
+        laps.lap(&mut self.profile.forces_s);
         self.resolved = None;
         if self.t < self.rest_until && self.held_needs_tension() {
             self.rest_until = self.t;
@@ -560,13 +573,16 @@ impl Scene {
             ImpactMode::Law => self.touching.map(|t| !t),
             ImpactMode::Solver => [false, false],
         };
+        laps.lap(&mut self.profile.landing_check_s);
         let last = match due {
             Some(d) => {
                 if d.tau > 1e-12 * dt {
                     self.world_step(d.tau, lifted);
                 }
+                laps.lap(&mut self.profile.world_s);
                 let r = self.resolve(d, self.touching);
                 self.resolved = Some(r);
+                laps.lap(&mut self.profile.impact_s);
                 let rest = dt - d.tau;
                 // The landed edges stay out of the solver for the rest of the step: the law
                 // has resolved the impact, the contact is to add nothing to it (measured: a
@@ -583,6 +599,7 @@ impl Scene {
                 dt
             }
         };
+        laps.lap(&mut self.profile.world_s);
         self.steps += 1;
         self.t = self.steps as f64 * dt;
         self.contact = contact::read(
@@ -598,8 +615,11 @@ impl Scene {
             self.lifted_at = [None, None];
             self.unloaded_at = [None, None];
         }
+        laps.lap(&mut self.profile.contact_s);
         let sample = self.probe(dt, last);
         self.check(&sample)?;
+        laps.lap(&mut self.profile.probe_s);
+        self.profile.steps += 1;
         Ok(sample)
     }
 
@@ -712,6 +732,11 @@ impl Scene {
             self.world.step_with_events(&hooks, &());
         } else {
             self.world.step();
+        }
+        if cfg!(feature = "profile") {
+            self.profile
+                .rapier
+                .add(&self.world.physics_pipeline.counters);
         }
         self.world.integration_parameters.dt = self.settings.dt;
     }
