@@ -182,21 +182,9 @@ pub fn run(
     opts: &RunOptions,
     progress: impl FnMut(f64),
 ) -> Result<Outcome, RunError> {
-    if !(opts.end.is_finite() && opts.end > 0.0) {
-        return Err(RunError::End(opts.end));
-    }
-    let mech = mechanism(model, opts)?;
-    if let Some((t, gravity)) = ground.first_weightless(mech.g, opts.end, opts.sim.dt) {
-        return Err(RunError::Weightless { t, gravity });
-    }
-    if let (Engine::Rapier, Some(max)) = (opts.engine, opts.max_steps) {
-        let needed = (opts.end / opts.sim.dt).round() as usize;
-        if needed > max {
-            return Err(RunError::Budget { needed, max });
-        }
-    }
+    let mech = prepare(model, ground, opts)?;
     let mut onset_eq8 = None;
-    let (mut series, events, max_slip, steps) =
+    let (series, events, max_slip, steps) =
         match opts.engine {
             Engine::Rapier => {
                 let r = sim::run(&mech, ground, &opts.sim, opts.init, opts.end, progress)?;
@@ -242,6 +230,43 @@ pub fn run(
                 (r.series, r.events, None, n)
             }
         };
+    finish(
+        model, ground, opts, mech, series, events, max_slip, steps, onset_eq8,
+    )
+}
+
+/// The checks of a run before its engine starts; its mechanism.
+fn prepare(model: &Model, ground: &GroundMotion, opts: &RunOptions) -> Result<Mechanism, RunError> {
+    if !(opts.end.is_finite() && opts.end > 0.0) {
+        return Err(RunError::End(opts.end));
+    }
+    let mech = mechanism(model, opts)?;
+    if let Some((t, gravity)) = ground.first_weightless(mech.g, opts.end, opts.sim.dt) {
+        return Err(RunError::Weightless { t, gravity });
+    }
+    if let (Engine::Rapier, Some(max)) = (opts.engine, opts.max_steps) {
+        let needed = (opts.end / opts.sim.dt).round() as usize;
+        if needed > max {
+            return Err(RunError::Budget { needed, max });
+        }
+    }
+    Ok(mech)
+}
+
+/// An engine's series and events to the run's outcome: Rapier's landing impulses taken out
+/// of the accelerations, the report.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    model: &Model,
+    ground: &GroundMotion,
+    opts: &RunOptions,
+    mech: Mechanism,
+    mut series: Series,
+    events: Events,
+    max_slip: Option<f64>,
+    steps: usize,
+    onset_eq8: Option<crate::events::Onset>,
+) -> Result<Outcome, RunError> {
     if opts.engine == Engine::Rapier {
         crate::events::remove_impulses(&mut series, &events);
     }
@@ -259,4 +284,68 @@ pub fn run(
         steps,
         onset_eq8,
     })
+}
+
+/// Runs several cases of `model`, each under its own ground motion and options, with the
+/// same outcome as [`run`] for each, bit for bit. The Rapier cases whose world settings agree
+/// ([`SimSettings::same_world`]) are stepped together in one Rapier world
+/// ([`sim::run_batch`]: one pipeline call per step for all of them); any other case runs on
+/// its own. At most [`sim::MAX_BATCH`] cases share a world: a longer list is cut into
+/// batches in order.
+pub fn run_batch(
+    model: &Model,
+    cases: &[(GroundMotion, RunOptions)],
+) -> Vec<Result<Outcome, RunError>> {
+    let mut out: Vec<Option<Result<Outcome, RunError>>> = (0..cases.len()).map(|_| None).collect();
+    // The Rapier cases that can share the first one's world, with their mechanisms.
+    let mut shared: Vec<(usize, Mechanism)> = Vec::new();
+    for (k, (ground, opts)) in cases.iter().enumerate() {
+        let joins = opts.engine == Engine::Rapier
+            && shared
+                .first()
+                .is_none_or(|&(k0, _)| cases[k0].1.sim.same_world(&opts.sim));
+        if !joins {
+            out[k] = Some(run(model, ground, opts, |_| {}));
+            continue;
+        }
+        match prepare(model, ground, opts) {
+            Ok(mech) => shared.push((k, mech)),
+            Err(e) => out[k] = Some(Err(e)),
+        }
+    }
+    for chunk in shared.chunks(sim::MAX_BATCH) {
+        let specs: Vec<sim::RunSpec> = chunk
+            .iter()
+            .map(|(k, mech)| {
+                let (ground, opts) = &cases[*k];
+                sim::RunSpec {
+                    mech: mech.clone(),
+                    ground: ground.clone(),
+                    settings: opts.sim,
+                    init: opts.init,
+                    t_end: opts.end,
+                }
+            })
+            .collect();
+        let runs = sim::run_batch(&specs);
+        for ((k, mech), r) in chunk.iter().zip(runs) {
+            let (ground, opts) = &cases[*k];
+            out[*k] = Some(r.map_err(RunError::from).and_then(|r| {
+                finish(
+                    model,
+                    ground,
+                    opts,
+                    mech.clone(),
+                    r.series,
+                    r.events,
+                    Some(r.max_slip),
+                    r.steps,
+                    None,
+                )
+            }));
+        }
+    }
+    out.into_iter()
+        .map(|r| r.expect("every case has an outcome"))
+        .collect()
 }

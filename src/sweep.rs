@@ -254,14 +254,28 @@ pub fn run_sweep(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<String>, ArgError> {
     let cases = shard_cases(case_count(axes), shard)?;
-    run_cases(model, template, base, axes, &cases, jobs, &|_, _| {
-        progress()
-    })
+    run_cases(
+        model,
+        template,
+        base,
+        axes,
+        &cases,
+        jobs,
+        DEFAULT_BATCH,
+        &|_, _| progress(),
+    )
 }
+
+/// Rapier cases stepped together in one world by default ([`run_cases`]): measured with
+/// `tankrock bench` (the FE sweep's cost per case falls from 1 to 8 cases a world and
+/// little after; `tests/README.md`, "Speed").
+pub const DEFAULT_BATCH: usize = 8;
 
 /// Runs the listed cases on `jobs` threads and returns their rows in the order of `cases`;
 /// `on_row(index, row)` receives each row as soon as it is done (from any thread), e.g. to
-/// append it to a partial file.
+/// append it to a partial file. Up to `batch` Rapier cases (at most [`crate::sim::MAX_BATCH`])
+/// are stepped together in one world ([`run::run_batch`]); the rows are the same, bit for
+/// bit, for any `batch` and `jobs`.
 #[allow(clippy::too_many_arguments)]
 pub fn run_cases(
     model: &Model,
@@ -270,20 +284,35 @@ pub fn run_cases(
     axes: &[Axis],
     cases: &[usize],
     jobs: usize,
+    batch: usize,
     on_row: &(dyn Fn(usize, &str) + Sync),
 ) -> Result<Vec<String>, ArgError> {
     check_axes(template, axes)?;
+    if batch == 0 || batch > crate::sim::MAX_BATCH {
+        return Err(ArgError::new(
+            "--batch",
+            format!("must be 1..={}, got {batch}", crate::sim::MAX_BATCH),
+        ));
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()
         .map_err(|e| ArgError::new("--jobs", e.to_string()))?;
+    // Batches no larger than keeps every thread busy on a short list.
+    let size = batch.min(cases.len().div_ceil(jobs.max(1))).max(1);
     let rows: Vec<String> = pool.install(|| {
         cases
-            .par_iter()
-            .map(|&i| {
-                let row = run_case(model, template, base, axes, i);
-                on_row(i, &row);
-                row
+            .par_chunks(size)
+            .flat_map_iter(|chunk| {
+                let rows = if chunk.len() == 1 {
+                    vec![run_case(model, template, base, axes, chunk[0])]
+                } else {
+                    run_chunk(model, template, base, axes, chunk)
+                };
+                for (i, row) in chunk.iter().zip(&rows) {
+                    on_row(*i, row);
+                }
+                rows
             })
             .collect()
     });
@@ -351,6 +380,54 @@ fn run_case(
     axes: &[Axis],
     index: usize,
 ) -> String {
+    let (row, setup) = case_setup(template, base, axes, index);
+    let outcome = setup.and_then(|(ground, opts)| {
+        run::run(model, &ground, &opts, |_| {}).map_err(|e| e.to_string())
+    });
+    row_of(row, outcome)
+}
+
+/// The rows of the cases `indices`, run together ([`run::run_batch`]: the Rapier cases share
+/// one world), in the order of `indices`; each row is the one [`run_case`] writes.
+fn run_chunk(
+    model: &Model,
+    template: &MotionTemplate,
+    base: &RunOptions,
+    axes: &[Axis],
+    indices: &[usize],
+) -> Vec<String> {
+    let setups: Vec<_> = indices
+        .iter()
+        .map(|&i| case_setup(template, base, axes, i))
+        .collect();
+    let ready: Vec<(GroundMotion, RunOptions)> = setups
+        .iter()
+        .filter_map(|(_, s)| s.as_ref().ok().cloned())
+        .collect();
+    let mut outcomes = run::run_batch(model, &ready).into_iter();
+    setups
+        .into_iter()
+        .map(|(row, setup)| {
+            let outcome = match setup {
+                Ok(_) => outcomes
+                    .next()
+                    .expect("an outcome per ready case")
+                    .map_err(|e| e.to_string()),
+                Err(e) => Err(e),
+            };
+            row_of(row, outcome)
+        })
+        .collect()
+}
+
+/// The first cells of case `index`'s row (its index and swept values) and its ground motion
+/// and options, or why it cannot run.
+fn case_setup(
+    template: &MotionTemplate,
+    base: &RunOptions,
+    axes: &[Axis],
+    index: usize,
+) -> (String, Result<(GroundMotion, RunOptions), String>) {
     let values = case_values(axes, index);
     let mut opts = *base;
     let get = |p: Param| axes.iter().position(|a| a.param == p).map(|k| values[k]);
@@ -399,10 +476,15 @@ fn run_case(
             .with_vertical_sine(av, vertical_period(template))
             .map_err(|e| e.to_string()),
     };
-    let outcome = ground.and_then(|ground| {
+    let setup = ground.map(|ground| {
         opts.end = ground.end_time();
-        run::run(model, &ground, &opts, |_| {}).map_err(|e| e.to_string())
+        (ground, opts)
     });
+    (row, setup)
+}
+
+/// A case's row: its first cells, then its outcome's columns (or its error, quoted).
+fn row_of(mut row: String, outcome: Result<run::Outcome, String>) -> String {
     match outcome {
         Ok(out) => {
             let r = &out.report;

@@ -208,10 +208,11 @@ fn tank_landings_agree_under_el_centro() {
 }
 
 /// The same record at e = 0.7 to 3 s: rebound trains on either edge, each ended by the
-/// impact law's rest rule and a hold. Guards the warm start after a split step's tiny
-/// remainder (`sim::MIN_SUBSTEP`): before it, a 4e-8 s remainder at 2.3597 s handed the next
-/// step 1225 times its impulse, the tank's right edge flew up at 0.018 rad/s and landed at
-/// 2.559 s where the direct integration lands at 2.487 s (72 ms). Tolerance 5 ms: the first
+/// impact law's rest rule and a hold. Guarded the warm start after a split step's tiny
+/// remainder (when the world step was split at a landing): a 4e-8 s remainder at 2.3597 s
+/// handed the next step 1225 times its impulse, the tank's right edge flew up at 0.018 rad/s
+/// and landed at 2.559 s where the direct integration lands at 2.487 s (72 ms); now the
+/// landing is resolved within one world step and no remainder exists. Tolerance 5 ms: the first
 /// train's rest is reached at a different bounce (Rapier's 5th, the direct integration's
 /// 6th), which moves the end of the hold by 1.1 ms; the next train inherits it and its
 /// shorter flights spread it to 4.1 ms (measured) by its last bounce at 2.598 s.

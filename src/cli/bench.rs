@@ -12,6 +12,7 @@ use crate::excitation::GroundMotion;
 use crate::mechanism::{InitialState, Mechanism, OscillatorMode, TankOptions};
 use crate::model::{self, Model};
 use crate::sim::{Scene, SimSettings};
+use crate::sweep;
 
 /// Arguments of `tankrock bench`.
 #[derive(Debug, clap::Args)]
@@ -136,6 +137,7 @@ pub fn run(args: Args) -> Result<u8> {
         ));
     }
     let sweeps = sweep_throughput(&Model::Tank(tank), &settings, args.sweep_cases)?;
+    let targets = Targets::of(rows[0].2, &sweeps);
     if args.json {
         let cases: Vec<_> = rows
             .iter()
@@ -143,11 +145,11 @@ pub fn run(args: Args) -> Result<u8> {
             .collect();
         let sweeps: Vec<_> = sweeps
             .iter()
-            .map(|w| json!({"engine": w.engine, "jobs": w.jobs, "cases": w.cases, "cases_per_s": w.cases_per_s(), "s_per_1000_cases": 1000.0 / w.cases_per_s()}))
+            .map(|w| json!({"engine": w.engine, "batch": w.batch, "jobs": w.jobs, "cases": w.cases, "cases_per_s": w.cases_per_s(), "s_per_1000_cases": 1000.0 / w.cases_per_s()}))
             .collect();
         outln!(
             "{}",
-            json!({"dt": settings.dt, "steps": steps, "cases": cases, "sweeps": sweeps})
+            json!({"dt": settings.dt, "steps": steps, "cases": cases, "sweeps": sweeps, "targets": targets})
         );
     } else {
         outln!("{} steps of dt = {} s per case", steps, settings.dt);
@@ -167,29 +169,86 @@ pub fn run(args: Args) -> Result<u8> {
                 sweeps[0].cases
             );
             outln!(
-                "{:<10} {:>5} {:>11} {:>16}",
+                "{:<10} {:>6} {:>5} {:>11} {:>16}",
                 "engine",
+                "batch",
                 "jobs",
                 "cases/s",
                 "1000 cases, s"
             );
             for w in &sweeps {
                 outln!(
-                    "{:<10} {:>5} {:>11.2} {:>16.0}",
+                    "{:<10} {:>6} {:>5} {:>11.2} {:>16.0}",
                     w.engine,
+                    w.batch,
                     w.jobs,
                     w.cases_per_s(),
                     1000.0 / w.cases_per_s()
                 );
             }
         }
+        outln!("\nTargets (issue 21; this run, this machine)");
+        let line = |name: &str, v: Option<f64>, goal: &str, met: Option<bool>| {
+            let v = v.map_or("-".to_string(), |v| format!("{v:.1}"));
+            let m = met.map_or("not measured", |m| if m { "met" } else { "not met" });
+            outln!("{name:<52} {v:>8}  (target {goal}: {m})");
+        };
+        line(
+            "tank scene, real-time factor",
+            Some(targets.tank_realtime_factor),
+            ">= 50",
+            Some(targets.tank_realtime_factor >= 50.0),
+        );
+        line(
+            "1000-case FE sweep, Rapier, 2 threads, s",
+            targets.sweep_1000_s,
+            "<= 45",
+            targets.sweep_1000_s.map(|s| s <= 45.0),
+        );
+        line(
+            "Rapier sweep cost / direct integration's, 2 threads",
+            targets.rapier_over_ode,
+            "<= 4",
+            targets.rapier_over_ode.map(|r| r <= 4.0),
+        );
     }
     Ok(0)
+}
+
+/// The three figures of issue 21, from one run.
+#[derive(Debug, Clone, Copy, serde::Serialize)]
+struct Targets {
+    /// The tank scene's real-time factor (simulated s per wall s), ours.
+    tank_realtime_factor: f64,
+    /// A 1000-case FE sweep with Rapier at the default batch on 2 threads, s.
+    sweep_1000_s: Option<f64>,
+    /// Its cost over the direct integration's on 2 threads.
+    rapier_over_ode: Option<f64>,
+}
+
+impl Targets {
+    fn of(tank_realtime_factor: f64, sweeps: &[SweepTiming]) -> Self {
+        let cost = |engine: &str, batch: usize| {
+            sweeps
+                .iter()
+                .find(|w| w.engine == engine && w.batch == batch && w.jobs == 2)
+                .map(|w| 1000.0 / w.cases_per_s())
+        };
+        let rapier = cost("rapier", sweep::DEFAULT_BATCH);
+        let ode = cost("ode", 1);
+        Targets {
+            tank_realtime_factor,
+            sweep_1000_s: rapier,
+            rapier_over_ode: rapier.zip(ode).map(|(r, o)| r / o),
+        }
+    }
 }
 
 /// One sweep-throughput measurement.
 struct SweepTiming {
     engine: &'static str,
+    /// Cases a Rapier world holds.
+    batch: usize,
     jobs: usize,
     cases: usize,
     seconds: f64,
@@ -209,7 +268,7 @@ fn sweep_throughput(
     cases: usize,
 ) -> Result<Vec<SweepTiming>> {
     use crate::run::{Engine, RunOptions};
-    use crate::sweep::{self, Axis, MotionTemplate, Param};
+    use crate::sweep::{Axis, MotionTemplate, Param};
     if cases == 0 {
         return Ok(Vec::new());
     }
@@ -222,7 +281,12 @@ fn sweep_throughput(
     }];
     let all: Vec<usize> = (0..cases).collect();
     let mut out = Vec::new();
-    for (engine, name) in [(Engine::Rapier, "rapier"), (Engine::Ode, "ode")] {
+    let runs = [
+        (Engine::Rapier, "rapier", 1),
+        (Engine::Rapier, "rapier", sweep::DEFAULT_BATCH),
+        (Engine::Ode, "ode", 1),
+    ];
+    for (engine, name, batch) in runs {
         let base = RunOptions {
             engine,
             sim: *settings,
@@ -237,6 +301,7 @@ fn sweep_throughput(
                 &axes,
                 &all,
                 jobs,
+                batch,
                 &|_, _| {},
             )?;
             let seconds = t0.elapsed().as_secs_f64();
@@ -246,6 +311,7 @@ fn sweep_throughput(
             }
             out.push(SweepTiming {
                 engine: name,
+                batch,
                 jobs,
                 cases,
                 seconds,
@@ -313,7 +379,11 @@ fn step_profile(
     );
     outln!("{:<44} {:>10} {:>8}", "phase", "us/step", "share");
     for (name, s) in rows {
-        outln!("{name:<44} {:>10.3} {:>7.1}%", per_step(s), 100.0 * s / wall);
+        outln!(
+            "{name:<44} {:>10.3} {:>7.1}%",
+            per_step(s),
+            100.0 * s / wall
+        );
     }
     Ok(0)
 }

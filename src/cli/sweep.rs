@@ -49,6 +49,10 @@ pub struct Args {
     /// Worker threads.
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub jobs: usize,
+    /// Rapier cases stepped together in one world (1-32): they share Rapier's per-step cost;
+    /// the rows do not depend on it.
+    #[arg(long, value_name = "N", default_value_t = sweep::DEFAULT_BATCH)]
+    pub batch: usize,
     /// Run only shard K of N (1-based), e.g. 2/8; `auto` takes K/N from a Slurm job array,
     /// `auto/N` from a Kubernetes Indexed Job of N completions.
     #[arg(long, value_name = "K/N|auto|auto/N", default_value = "1/1")]
@@ -213,7 +217,7 @@ pub fn run(args: Args) -> Result<u8> {
             &base,
             &axes,
             &cases,
-            args.jobs,
+            (args.jobs, args.batch),
             &|_, _| {},
         )?;
         let mut text = header;
@@ -279,7 +283,15 @@ pub fn run(args: Args) -> Result<u8> {
         .copied()
         .filter(|i| !done.contains_key(i))
         .collect();
-    let rows = run_with_progress(&model, &template, &base, &axes, &todo, args.jobs, &append)?;
+    let rows = run_with_progress(
+        &model,
+        &template,
+        &base,
+        &axes,
+        &todo,
+        (args.jobs, args.batch),
+        &append,
+    )?;
     if failed.load(Ordering::Relaxed) {
         bail!("writing {} failed (disk full?): its rows are incomplete; fix that and run again with --resume {}", partial.display(), out.display());
     }
@@ -422,7 +434,7 @@ fn run_with_progress(
     base: &crate::run::RunOptions,
     axes: &[Axis],
     cases: &[usize],
-    jobs: usize,
+    (jobs, batch): (usize, usize),
     on_row: &(dyn Fn(usize, &str) + Sync),
 ) -> Result<Vec<String>> {
     let bar = (std::io::stderr().is_terminal() && cases.len() > 1)
@@ -435,7 +447,7 @@ fn run_with_progress(
             b.set_position(d);
         }
     };
-    let rows = sweep::run_cases(model, template, base, axes, cases, jobs, &each)?;
+    let rows = sweep::run_cases(model, template, base, axes, cases, jobs, batch, &each)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }

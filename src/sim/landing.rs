@@ -11,10 +11,16 @@
 //!
 //! How: at the start of a step, a rim point that carried no contact force in the last step
 //! and would reach the ground within this step at its current approach speed `v` lands after
-//! `tau = height / v`. The step is split there: Rapier advances `tau`, the law sets the
+//! `tau = height / v`. The world takes the whole step with that point out of the solver;
+//! then the bodies' state at the contact is taken from the step (symplectic Euler with the
+//! step's mean acceleration, what a world step of `tau` would give), the law sets the
 //! velocities of the body (and of a riding oscillator, which takes its share through the
-//! joint), and Rapier advances the rest of the step. The bodies' state is read into the
-//! generalized coordinates of [`crate::planar`] and written back from them.
+//! joint), and the rest of the step is one symplectic Euler step with the accelerations
+//! after the impact ([`Scene::resolve_within`]). The bodies' state is read into the
+//! generalized coordinates of [`crate::planar`] and written back from them. (The first
+//! builds split the world step at the contact into two Rapier steps; with every world step
+//! of the same length, cases can share one world, [`super::run_batch`], and nothing needs
+//! the warm start rescaled after a short remainder.)
 //!
 //! Until the stage has landed it, a lifted rim point's contacts are kept from the solver by a
 //! contact-modification hook ([`LiftedEdges`]): Rapier's speculative contacts would otherwise
@@ -68,6 +74,16 @@ pub(super) struct Resolved {
     pub leaving: [bool; 2],
 }
 
+/// The impact law's result in the stage's terms.
+struct Law3 {
+    /// What the stage reports.
+    resolved: Resolved,
+    /// The velocities after the impact, half a step back (symplectic Euler's stored ones).
+    vel_back: Gen,
+    /// The accelerations just after the impact.
+    acc_after: Gen,
+}
+
 /// The support state of the contact flags (left, right).
 fn support_of(touching: [bool; 2]) -> Support3 {
     match touching {
@@ -78,9 +94,9 @@ fn support_of(touching: [bool; 2]) -> Support3 {
     }
 }
 
-/// The contact-modification hook: drops the solver contacts of the rim points that are off
-/// the ground and not yet landed by the stage.
-pub(super) struct LiftedEdges {
+/// One case's entry in the contact-modification hook.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Lifted {
     /// The body's collider.
     pub body_collider: ColliderHandle,
     /// The body's rigid body.
@@ -89,17 +105,28 @@ pub(super) struct LiftedEdges {
     pub lifted: [bool; 2],
 }
 
-impl PhysicsHooks for LiftedEdges {
+/// The contact-modification hook: drops the solver contacts of the rim points that are off
+/// the ground and not yet landed by the stage, for every case of the world.
+pub(super) struct LiftedEdges<'a> {
+    /// The cases of the world.
+    pub cases: &'a [Lifted],
+}
+
+impl PhysicsHooks for LiftedEdges<'_> {
     fn modify_solver_contacts(&self, context: &mut ContactModificationContext) {
-        if !self.lifted.iter().any(|&l| l) {
+        let Some(case) = self
+            .cases
+            .iter()
+            .find(|c| context.collider1 == c.body_collider || context.collider2 == c.body_collider)
+        else {
+            return;
+        };
+        if !case.lifted.iter().any(|&l| l) {
             return;
         }
-        if context.collider1 != self.body_collider && context.collider2 != self.body_collider {
-            return;
-        }
-        let body_first = context.collider1 == self.body_collider;
-        let pose = *context.bodies[self.body].position();
-        let lifted = self.lifted;
+        let body_first = context.collider1 == case.body_collider;
+        let pose = *context.bodies[case.body].position();
+        let lifted = case.lifted;
         if let Some(m) = context.rigid_mut() {
             // Inside the hook the anchors are world-space points.
             m.solver_contacts.retain(|c| {
@@ -171,6 +198,28 @@ impl Scene {
     pub(super) fn hold_at_rest(&mut self) {
         let (_, vel) = self.generalized();
         self.set_generalized_velocity(&[0.0, 0.0, 0.0, vel[Q], vel[S]]);
+    }
+
+    /// Sets the Rapier body (and a riding oscillator) to the generalized state `pos`, `vel`;
+    /// a horizontal oscillator is left alone.
+    fn set_generalized(&mut self, pos: &Gen, vel: &Gen) {
+        let dx = self.foundation_x() - self.foundation_rest_x;
+        let rot = Rotation::from_rotation_z(pos[THETA]);
+        let body = &mut self.world.bodies[self.body];
+        let z = body.translation().z;
+        let origin = Vector::new(pos[X] + dx, pos[Y], z);
+        body.set_position(Pose::from_parts(origin, rot), true);
+        if let (Some(h), Some(osc)) = (self.osc, self.mech.oscillator) {
+            if osc.mode == OscillatorMode::Riding {
+                let anchor = origin + rot * Vector::new(0.0, osc.height, 0.0);
+                let rider = &mut self.world.bodies[h];
+                rider.set_position(
+                    Pose::from_parts(anchor + rot * Vector::new(pos[Q], 0.0, 0.0), rot),
+                    true,
+                );
+            }
+        }
+        self.set_generalized_velocity(vel);
     }
 
     /// Sets the Rapier bodies' velocities from generalized velocities (relative to the
@@ -245,12 +294,42 @@ impl Scene {
         })
     }
 
-    /// Applies the impact law to the landing points `landing`, with the points that touched
+    /// Applies the impact law to a landing within the step just taken, on the bodies' own
+    /// path: the world has advanced the whole step `dt` from `start` (the generalized state at
+    /// the step's start) with the landing point out of the solver; the state at the contact,
+    /// `tau` into the step, is that of symplectic Euler with the step's mean acceleration
+    /// (`v(tau) = v0 + tau a`, `u(tau) = u0 + tau v(tau)`, what a world step of length `tau`
+    /// gives); the law acts there, and the rest of the step, `dt - tau`, is one symplectic
+    /// Euler step with the accelerations after the impact. The body (and a riding
+    /// oscillator) are then set to the end of the step; a horizontal oscillator, which the
+    /// impact leaves alone, keeps the world's step.
+    ///
+    /// The first build split the world step at the contact instead (two Rapier steps of
+    /// `tau` and `dt - tau`); with every world step of the same length, cases can share one
+    /// world without one case's landing splitting another's step.
+    pub(super) fn resolve_within(&mut self, due: Due, start: (Gen, Gen)) -> Resolved {
+        let dt = self.settings.dt;
+        let tau = due.tau;
+        let (pos0, vel0) = start;
+        let (_, vel1) = self.generalized();
+        let vel_tau: Gen = std::array::from_fn(|k| vel0[k] + tau * (vel1[k] - vel0[k]) / dt);
+        let pos_tau: Gen = std::array::from_fn(|k| pos0[k] + tau * vel_tau[k]);
+        let r = self.resolve(due, self.touching, &pos_tau, &vel_tau);
+        let rest = dt - tau;
+        let vel_end: Gen = std::array::from_fn(|k| r.vel_back[k] + rest * r.acc_after[k]);
+        let pos_end: Gen = std::array::from_fn(|k| pos_tau[k] + rest * vel_end[k]);
+        self.set_generalized(&pos_end, &vel_end);
+        r.resolved
+    }
+
+    /// Applies the impact law to the landing points `landing` at the state `pos`, `vel_step`
+    /// (symplectic Euler's: the velocity half a step behind), with the points that touched
     /// in the last step (`touching`) and any other point at the ground as candidates.
-    pub(super) fn resolve(&mut self, due: Due, touching: [bool; 2]) -> Resolved {
+    fn resolve(&mut self, due: Due, touching: [bool; 2], pos: &Gen, vel_step: &Gen) -> Law3 {
+        let (pos, vel_step) = (*pos, *vel_step);
         let landing = due.landing;
-        let (pos, vel_step) = self.generalized();
-        let heights = self.rim_motion().map(|(y, _)| y);
+        let heights =
+            [Edge::Left, Edge::Right].map(|e| planar::point(&pos, planar::rim(&self.mech, e)).1);
         let candidates: [bool; 2] =
             std::array::from_fn(|i| landing[i] || touching[i] || heights[i].abs() < 1e-9);
         let s = &self.settings;
@@ -285,7 +364,6 @@ impl Scene {
             _ => planar::dynamics(&self.mech, after, &load_after, &pos, &r.vel).acc,
         };
         let vel_back: Gen = std::array::from_fn(|k| r.vel[k] - half * a_post[k]);
-        self.set_generalized_velocity(&vel_back);
         if r.settles_in > 0.0 && after == Support3::Held {
             // A rebound sequence replaced by its limit: the body stays at rest on both edges
             // until the sequence would have died out.
@@ -295,12 +373,16 @@ impl Scene {
             // A dead stop: see `DEAD_STOP_HOLD_STEPS`.
             self.rest_until = self.t + due.tau + DEAD_STOP_HOLD_STEPS * self.settings.dt;
         }
-        Resolved {
-            tau: due.tau,
-            landing,
-            omega_before: vel[THETA],
-            theta_ddot_after: a_post[THETA],
-            leaving: std::array::from_fn(|i| candidates[i] && r.normal_velocity[i] > tiny),
+        Law3 {
+            resolved: Resolved {
+                tau: due.tau,
+                landing,
+                omega_before: vel[THETA],
+                theta_ddot_after: a_post[THETA],
+                leaving: std::array::from_fn(|i| candidates[i] && r.normal_velocity[i] > tiny),
+            },
+            vel_back,
+            acc_after: a_post,
         }
     }
 }

@@ -39,19 +39,22 @@
 mod contact;
 mod landing;
 pub use landing::DEAD_STOP_HOLD_STEPS;
+mod batch;
 mod profile;
+mod record;
 mod settings;
 
+pub use batch::{run_batch, RunSpec};
 pub use profile::{RapierStages, StepProfile};
+pub use record::{run, SimRun};
 pub use settings::{ContactGeometry, Frame, ImpactMode, SimSettings};
 
 use rapier3d_f64::prelude::*;
 
-use crate::events::{self, EventLog, Events};
 use crate::excitation::GroundMotion;
 use crate::mechanism::{InitialState, Mechanism, OscillatorMode};
 use crate::planar;
-use crate::probe::{Edge, Sample, Series, Support};
+use crate::probe::{Edge, Sample, Support};
 use contact::ContactReading;
 
 /// An error of the Rapier simulation.
@@ -70,22 +73,8 @@ pub enum SimError {
     Setting(String),
 }
 
-/// A world step shorter than this fraction of the step (the remainder of a step split at a
-/// landing just before its end) hands no impulses on: the next step starts cold.
-///
-/// Warm starting scales the last step's impulses by the ratio of the step lengths, which
-/// is right for a force times a step, but the impulses of a very short step mostly hold
-/// the penetration and absorb velocity errors, which do not shrink with it. Measured: after
-/// a 4e-8 s remainder the next step warm-started at 1225 times its impulse and threw the
-/// tank's edge up at 0.018 rad/s (El Centro x 2, e = 0.7, 2.3598 s); the direct integration
-/// has the body at rest there.
-pub const MIN_SUBSTEP: f64 = 0.01;
-
 /// Fewest steps per period of the oscillator (its spring force is explicit per step).
 pub const STEPS_PER_SPRING_PERIOD: f64 = 20.0;
-
-/// The warm-start coefficient after a step shorter than [`MIN_SUBSTEP`] (a cold start).
-const WARMSTART_AFTER_SHORT: f64 = 0.0;
 
 /// A mass that moves horizontally only, tied by an explicit spring to the body (the sloshing
 /// mass; the horizontal bulging mass is built the same way).
@@ -120,7 +109,9 @@ fn horizontal_mass(o: &crate::mechanism::Oscillator, x: f64, vx: f64) -> RigidBo
 
 /// The Rapier scene of one mechanism under one ground motion.
 pub struct Scene {
-    world: PhysicsWorld,
+    /// The world this scene's bodies live in: its own, or, in a [`Batch`], the shared one
+    /// while the batch lends it to this case (an empty placeholder otherwise).
+    world: Box<PhysicsWorld>,
     mech: Mechanism,
     ground: GroundMotion,
     settings: SimSettings,
@@ -149,8 +140,6 @@ pub struct Scene {
     /// After a dead stop the body is kept at rest on both edges until this time, s, or until
     /// the held state needs the ground to pull ([`landing::DEAD_STOP_HOLD_STEPS`]).
     rest_until: f64,
-    /// Length of the last world step, s (for warm starting).
-    last_world_dt: f64,
     /// The edges kept out of the solver in the last world step (left, right).
     excluded: [bool; 2],
     /// Which rim points are on the ground (left, right): see [`Scene::update_contact`].
@@ -187,20 +176,52 @@ impl Scene {
         settings: &SimSettings,
         init: InitialState,
     ) -> Result<Self, SimError> {
-        let mut scene = Self::build(mech, ground, settings, init)?;
+        check_settings(settings)?;
+        let mut world = new_world(settings);
+        Self::new_in(&mut world, 0, mech, ground, settings, init)
+    }
+
+    /// [`Scene::new`] with the bodies inserted into `shared` (a world made by [`new_world`]
+    /// with the same world settings), in collision slot `slot`: cases in one world touch
+    /// only their own foundation. The scene holds the world afterwards (`shared` is left
+    /// with an empty one); on an error `shared` is untouched.
+    fn new_in(
+        shared: &mut Box<PhysicsWorld>,
+        slot: usize,
+        mech: &Mechanism,
+        ground: &GroundMotion,
+        settings: &SimSettings,
+        init: InitialState,
+    ) -> Result<Self, SimError> {
+        // One step of the case alone gives its initial acceleration (a case's step is the
+        // same in its own world as in a shared one: islands are solved apart).
+        let mut half_step_back = Vec::new();
         if init.theta != 0.0 && !settings.anchored {
-            let mut trial = Self::build(mech, ground, settings, init)?;
+            let mut own = new_world(settings);
+            let mut trial = Self::build(&mut own, 0, mech, ground, settings, init)?;
+            let handles: Vec<_> = std::iter::once(trial.body).chain(trial.osc).collect();
+            let before: Vec<_> = handles
+                .iter()
+                .map(|&h| {
+                    (
+                        trial.world.bodies[h].linvel(),
+                        trial.world.bodies[h].angvel(),
+                    )
+                })
+                .collect();
             trial.step()?;
-            let handles = std::iter::once(scene.body).chain(scene.osc);
-            for h in handles.collect::<Vec<_>>() {
-                let (v1, w1) = {
-                    let b = &trial.world.bodies[h];
-                    (b.linvel(), b.angvel())
-                };
+            for (&h, (v0, w0)) in handles.iter().zip(before) {
+                let b = &trial.world.bodies[h];
+                half_step_back.push((v0 - 0.5 * (b.linvel() - v0), w0 - 0.5 * (b.angvel() - w0)));
+            }
+        }
+        let mut scene = Self::build(shared, slot, mech, ground, settings, init)?;
+        if !half_step_back.is_empty() {
+            let handles: Vec<_> = std::iter::once(scene.body).chain(scene.osc).collect();
+            for (h, (v, w)) in handles.into_iter().zip(half_step_back) {
                 let b = &mut scene.world.bodies[h];
-                let (v0, w0) = (b.linvel(), b.angvel());
-                b.set_linvel(v0 - 0.5 * (v1 - v0), true);
-                b.set_angvel(w0 - 0.5 * (w1 - w0), true);
+                b.set_linvel(v, true);
+                b.set_angvel(w, true);
             }
             scene.prev_omega = scene.world.bodies[scene.body].angvel().z;
             scene.prev_osc_vx = scene.osc_vx();
@@ -209,8 +230,11 @@ impl Scene {
         Ok(scene)
     }
 
-    /// The scene at `init`, velocities as given (see [`Scene::new`]).
+    /// The scene at `init`, velocities as given (see [`Scene::new`]), taking the world out
+    /// of `shared` once every check has passed.
     fn build(
+        shared: &mut Box<PhysicsWorld>,
+        slot: usize,
         mech: &Mechanism,
         ground: &GroundMotion,
         settings: &SimSettings,
@@ -238,25 +262,10 @@ impl Scene {
                 init.theta, init.omega, init.q, init.q_dot
             )));
         }
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::new(0.0, -ground.gravity(mech.g, 0.0), 0.0);
-        let ip = &mut world.integration_parameters;
-        ip.dt = settings.dt;
-        ip.num_solver_iterations = settings.substeps;
-        ip.num_internal_pgs_iterations = settings.pgs_iterations;
-        let soft = SpringCoefficients::new(settings.contact_hz, settings.contact_damping);
-        ip.contact_softness = soft;
-        ip.static_contact_softness = soft;
-        ip.normalized_prediction_distance = settings.prediction_distance;
-        ip.contact_recycling = false;
-        // One friction constraint per manifold (at the contact centroid), like the impact law's
-        // single tangential row: with one Coulomb constraint per point the warm-started solver
-        // builds up self-equilibrated friction between the two edges, which the lightly loaded
-        // edge drops at once as its load vanishes, lifting it 2.5 % below g b / h
-        // (measured: `validate onset` bisected 0.975 g b/h with Coulomb, 1.0001 with this).
-        ip.friction_model = FrictionModel::Simplified;
-        ip.length_unit = 1.0;
-
+        let groups = collision_groups(slot)?;
+        let base = base_collider(mech, settings)?;
+        let weight = ground.gravity(mech.g, 0.0);
+        let mut world = std::mem::replace(shared, Box::new(PhysicsWorld::new()));
         let b = mech.half_width;
         let extent = 4.0 * b.max(mech.body_height) + 10.0;
         let foundation_builder =
@@ -269,6 +278,7 @@ impl Scene {
         let foundation = world.insert_body(foundation_builder);
         let foundation_collider = world.insert_collider(
             ColliderBuilder::cuboid(extent, 1.0, extent)
+                .collision_groups(groups)
                 .friction(settings.friction)
                 .restitution(match settings.impact {
                     ImpactMode::Law => 0.0,
@@ -304,6 +314,7 @@ impl Scene {
             body_builder
                 .pose(Pose::from_parts(origin, rot))
                 .locked_axes(LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y)
+                .gravity_scale(weight)
                 .additional_mass_properties(MassProperties::new(
                     com_local,
                     mech.body_mass,
@@ -319,8 +330,9 @@ impl Scene {
             ImpactMode::Law => 0.0,
             ImpactMode::Solver => settings.restitution,
         };
-        let collider = base_collider(mech, settings)?
+        let collider = base
             .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
+            .collision_groups(groups)
             .density(0.0)
             .friction(settings.friction)
             .restitution(restitution)
@@ -348,6 +360,7 @@ impl Scene {
                             .locked_axes(
                                 LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
                             )
+                            .gravity_scale(weight)
                             .additional_mass_properties(MassProperties::new(
                                 Vector::ZERO,
                                 o.mass,
@@ -416,7 +429,6 @@ impl Scene {
             },
             hold_until: 0.0,
             rest_until: 0.0,
-            last_world_dt: settings.dt,
             excluded: [false; 2],
             force_history: [[0.0; 2]; 2],
             unloaded_at: [None, None],
@@ -548,9 +560,20 @@ impl Scene {
     ///
     /// The forces of the step are set at its start (Rapier's step is symplectic Euler: kick
     /// with the forces at the start of the step, then drift, which makes the positions
-    /// second-order accurate); with [`ImpactMode::Law`] a landing within the step splits it
-    /// at the contact ([`landing`]).
+    /// second-order accurate); with [`ImpactMode::Law`] a landing within the step is resolved
+    /// at the contact, within the step ([`landing`]).
     pub fn step(&mut self) -> Result<Sample, SimError> {
+        let plan = self.begin_step();
+        let mut laps = profile::Laps::start();
+        let lifted = [self.lifted_entry(&plan)];
+        step_world(&mut self.world, &lifted, &mut self.profile.rapier);
+        laps.lap(&mut self.profile.world_s);
+        self.end_step(plan)
+    }
+
+    /// The first half of [`Scene::step`]: the forces of the step, holds, and whether a lifted
+    /// rim point lands within it.
+    fn begin_step(&mut self) -> StepPlan {
         let dt = self.settings.dt;
         let mut laps = profile::Laps::start();
         let spring = self.spring_state();
@@ -573,33 +596,40 @@ impl Scene {
             ImpactMode::Law => self.touching.map(|t| !t),
             ImpactMode::Solver => [false, false],
         };
+        self.excluded = lifted;
+        // The world takes the whole step; a landing in it is resolved on the bodies' own
+        // path afterwards (`landing::resolve_within`), so that every world step has the
+        // same length.
+        let start = due.map(|_| self.generalized());
         laps.lap(&mut self.profile.landing_check_s);
-        let last = match due {
-            Some(d) => {
-                if d.tau > 1e-12 * dt {
-                    self.world_step(d.tau, lifted);
-                }
-                laps.lap(&mut self.profile.world_s);
-                let r = self.resolve(d, self.touching);
-                self.resolved = Some(r);
-                laps.lap(&mut self.profile.impact_s);
-                let rest = dt - d.tau;
-                // The landed edges stay out of the solver for the rest of the step: the law
-                // has resolved the impact, the contact is to add nothing to it (measured: a
-                // rebounding corner left in lost 7 % of its speed to the solver in that step).
-                // So do the points the law sends up (see `update_contact`).
-                let out: [bool; 2] = std::array::from_fn(|i| lifted[i] || r.leaving[i]);
-                if rest > 1e-12 * dt {
-                    self.world_step(rest, out);
-                }
-                rest.max(1e-12 * dt)
-            }
-            None => {
-                self.world_step(dt, lifted);
-                dt
-            }
-        };
-        laps.lap(&mut self.profile.world_s);
+        StepPlan {
+            held,
+            due,
+            start,
+            lifted,
+        }
+    }
+
+    /// What the world step's contact hook needs of this case.
+    fn lifted_entry(&self, plan: &StepPlan) -> landing::Lifted {
+        landing::Lifted {
+            body_collider: self.body_collider,
+            body: self.body,
+            lifted: plan.lifted,
+        }
+    }
+
+    /// The second half of [`Scene::step`], after the world step: a landing within the step,
+    /// the contact states, the probes.
+    fn end_step(&mut self, plan: StepPlan) -> Result<Sample, SimError> {
+        let dt = self.settings.dt;
+        let mut laps = profile::Laps::start();
+        if let (Some(d), Some(start)) = (plan.due, plan.start) {
+            let r = self.resolve_within(d, start);
+            self.resolved = Some(r);
+            laps.lap(&mut self.profile.impact_s);
+        }
+        let last = dt;
         self.steps += 1;
         self.t = self.steps as f64 * dt;
         self.contact = contact::read(
@@ -610,7 +640,7 @@ impl Scene {
             self.excluded,
         );
         self.update_contact(dt, last);
-        if held {
+        if plan.held {
             self.touching = [true, true];
             self.lifted_at = [None, None];
             self.unloaded_at = [None, None];
@@ -708,46 +738,20 @@ impl Scene {
         }
     }
 
-    /// Advances the world by `dt` (s) with the forces already set, keeping the contacts of the
-    /// `lifted` edges (left, right) from the solver.
-    fn world_step(&mut self, dt: f64, lifted: [bool; 2]) {
-        self.world.integration_parameters.dt = dt;
-        // Warm starting re-applies last step's impulses: scale them to this step's length
-        // (a step split at a landing is two short steps), unless that step was too short
-        // to say anything about the force (MIN_SUBSTEP).
-        self.world.integration_parameters.warmstart_coefficient =
-            if self.last_world_dt < MIN_SUBSTEP * self.settings.dt {
-                WARMSTART_AFTER_SHORT
-            } else {
-                dt / self.last_world_dt
-            };
-        self.last_world_dt = dt;
-        self.excluded = lifted;
-        if lifted.iter().any(|&l| l) {
-            let hooks = landing::LiftedEdges {
-                body_collider: self.body_collider,
-                body: self.body,
-                lifted,
-            };
-            self.world.step_with_events(&hooks, &());
-        } else {
-            self.world.step();
-        }
-        if cfg!(feature = "profile") {
-            self.profile
-                .rapier
-                .add(&self.world.physics_pipeline.counters);
-        }
-        self.world.integration_parameters.dt = self.settings.dt;
-    }
-
     /// Sets gravity, the ground's pseudo-forces, the pivot load and the spring force for the
     /// step that starts now.
     fn apply_forces(&mut self, spring: Option<(f64, f64)>) {
         let dt = self.settings.dt;
         let z = self.ground.accel(self.t);
         let gs = self.ground.weight_scale(self.mech.g, self.t);
-        self.world.gravity = Vector::new(0.0, -self.mech.g * gs, 0.0);
+        // The world's gravity is (0, -1, 0): a body's weight is its gravity scale.
+        let weight = self.mech.g * gs;
+        self.world.bodies[self.body].set_gravity_scale(weight, false);
+        if let (Some(h), Some(o)) = (self.osc, self.mech.oscillator) {
+            if o.mode == OscillatorMode::Riding {
+                self.world.bodies[h].set_gravity_scale(weight, false);
+            }
+        }
         let ground_frame = self.settings.frame == Frame::Ground;
         if !ground_frame {
             let v = self.ground.velocity(self.t + dt);
@@ -982,6 +986,74 @@ impl Scene {
     }
 }
 
+/// What a case decided at the start of a step ([`Scene::begin_step`]).
+#[derive(Debug, Clone, Copy)]
+struct StepPlan {
+    /// The body is held at rest through the step.
+    held: bool,
+    /// A landing within the step.
+    due: Option<landing::Due>,
+    /// The generalized state at the step's start (when a landing is due).
+    start: Option<(planar::Gen, planar::Gen)>,
+    /// The rim points kept from the solver in this step (left, right).
+    lifted: [bool; 2],
+}
+
+/// Advances `world` one step (its own `dt`) with the forces already set, keeping the lifted
+/// rim points of every case in it (`lifted`) from the solver; adds Rapier's stage timers to
+/// `stages` (zero without the `profile` feature).
+fn step_world(world: &mut PhysicsWorld, lifted: &[landing::Lifted], stages: &mut RapierStages) {
+    world.step_with_events(&landing::LiftedEdges { cases: lifted }, &());
+    if cfg!(feature = "profile") {
+        stages.add(&world.physics_pipeline.counters);
+    }
+}
+
+/// An empty world with the integration and contact settings of `settings` (those a
+/// [`Batch`]'s cases share). Gravity is `(0, -1, 0)`: each body's weight is its gravity scale,
+/// `g` (times the ramp, plus the vertical ground acceleration) set at every step, so that
+/// cases under different vertical motions can share a world.
+pub fn new_world(settings: &SimSettings) -> Box<PhysicsWorld> {
+    let mut world = Box::new(PhysicsWorld::new());
+    world.gravity = Vector::new(0.0, -1.0, 0.0);
+    let ip = &mut world.integration_parameters;
+    ip.dt = settings.dt;
+    ip.num_solver_iterations = settings.substeps;
+    ip.num_internal_pgs_iterations = settings.pgs_iterations;
+    let soft = SpringCoefficients::new(settings.contact_hz, settings.contact_damping);
+    ip.contact_softness = soft;
+    ip.static_contact_softness = soft;
+    ip.normalized_prediction_distance = settings.prediction_distance;
+    ip.contact_recycling = false;
+    // One friction constraint per manifold (at the contact centroid), like the impact law's
+    // single tangential row: with one Coulomb constraint per point the warm-started solver
+    // builds up self-equilibrated friction between the two edges, which the lightly loaded
+    // edge drops at once as its load vanishes, lifting it 2.5 % below g b / h
+    // (measured: `validate onset` bisected 0.975 g b/h with Coulomb, 1.0001 with this).
+    ip.friction_model = FrictionModel::Simplified;
+    ip.length_unit = 1.0;
+    // No continuous collision detection: nothing here moves a body's size in a step (a
+    // tank's edge travels micrometres to millimetres), and the check costs a pass over the
+    // bodies every step. The results are the same bit for bit (`validate all`).
+    ip.max_ccd_substeps = 0;
+
+    world
+}
+
+/// The collision groups of slot `slot`: its body touches its own foundation only.
+fn collision_groups(slot: usize) -> Result<InteractionGroups, SimError> {
+    if slot >= MAX_BATCH {
+        return Err(SimError::Setting(format!(
+            "a batch holds at most {MAX_BATCH} cases, slot {slot} asked for"
+        )));
+    }
+    let bit = Group::from_bits_truncate(1 << slot);
+    Ok(InteractionGroups::new(bit, bit, InteractionTestMode::And))
+}
+
+/// Most cases one [`Batch`] world holds (one collision group each).
+pub const MAX_BATCH: usize = 32;
+
 fn check_settings(s: &SimSettings) -> Result<(), SimError> {
     let pos = |name: &str, v: f64| {
         if v.is_finite() && v > 0.0 {
@@ -1056,116 +1128,5 @@ fn base_collider(mech: &Mechanism, s: &SimSettings) -> Result<ColliderBuilder, S
             ColliderBuilder::convex_hull(&pts)
                 .ok_or_else(|| SimError::Setting(format!("could not build a {n}-sided hull")))?
         }
-    })
-}
-
-/// The result of a Rapier run.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SimRun {
-    /// Probes, one per step (plus the initial state at `t = 0`).
-    pub series: Series,
-    /// Events.
-    pub events: Events,
-    /// Largest horizontal slip of the base relative to the foundation, m.
-    pub max_slip: f64,
-    /// Number of steps taken.
-    pub steps: usize,
-}
-
-/// Runs the scene to `t_end` (s), or until the body overturns. `progress` is called now and
-/// then with the simulated time.
-pub fn run(
-    mech: &Mechanism,
-    ground: &GroundMotion,
-    settings: &SimSettings,
-    init: InitialState,
-    t_end: f64,
-    mut progress: impl FnMut(f64),
-) -> Result<SimRun, SimError> {
-    let mut scene = Scene::new(mech, ground, settings, init)?;
-    let n = (t_end / settings.dt).round() as usize;
-    let mut series = Series::with_capacity(n + 1);
-    // The initial state as sample 0; its accelerations and forces, unknown before a step, are
-    // the first step's (`Series::hold_first_rates`).
-    let (l, r) = scene.rim_points();
-    series.push(&Sample {
-        t: 0.0,
-        ground_accel: ground.accel(0.0),
-        theta: init.theta,
-        omega: init.omega,
-        theta_ddot: 0.0,
-        uplift_left: l.y,
-        uplift_right: r.y,
-        bulging_disp: init.q,
-        bulging_vel: init.q_dot,
-        bulging_abs_accel: 0.0,
-        sloshing_disp: 0.0,
-        sloshing_abs_accel: 0.0,
-        base_shear: 0.0,
-        reaction: mech.total_weight() * ground.weight_scale(mech.g, 0.0),
-        contact_left: 0.0,
-        contact_right: 0.0,
-        support: Support::from_touching(scene.touching()),
-        slip: 0.0,
-    });
-    let mut log = EventLog::new(scene.touching()).with_base_width(2.0 * mech.half_width);
-    let mut max_slip: f64 = 0.0;
-    let every = (n / 200).max(1);
-    let mut steps = 0;
-    for i in 0..n {
-        let t0 = scene.time();
-        let x = scene.step()?;
-        steps += 1;
-        // Facts in time order: the impact of the step, the lifts (their forces reached zero
-        // at or after it), then the contact state at the step's end.
-        if let Some((tau, landing, omega_before, omega_after)) = scene.last_impact() {
-            let tc = t0 + tau;
-            for (k, e) in [Edge::Left, Edge::Right].into_iter().enumerate() {
-                if landing[k] {
-                    log.impact(tc, e, omega_before, omega_after);
-                }
-            }
-        }
-        let lifted = scene.lifted_at();
-        let mut order = [0usize, 1];
-        order.sort_by(|&a, &b| {
-            lifted[a]
-                .unwrap_or(f64::INFINITY)
-                .total_cmp(&lifted[b].unwrap_or(f64::INFINITY))
-        });
-        let mut state = log.touching();
-        for k in order {
-            if let Some(tl) = lifted[k] {
-                state[k] = false;
-                log.contact(tl, state, [x.uplift_left, x.uplift_right]);
-            }
-        }
-        log.contact(x.t, scene.touching(), [x.uplift_left, x.uplift_right]);
-        max_slip = max_slip.max(x.slip.abs());
-        series.push(&x);
-        if let Some(edge) = scene.overturned() {
-            log.overturned(x.t, edge);
-            break;
-        }
-        if i % every == 0 {
-            progress(x.t);
-        }
-    }
-    series.hold_first_rates();
-    let mut events = log.finish(scene.time());
-    if settings.impact == ImpactMode::Solver {
-        // Rapier's own solver reports no impulse: measure each landing from the series.
-        for l in &mut events.landings {
-            let (before, after) = events::measure_soft_landing(&series, l.t);
-            l.omega_before = before;
-            l.omega_after = after;
-            l.omega_settled = after;
-        }
-    }
-    Ok(SimRun {
-        series,
-        events,
-        max_slip,
-        steps,
     })
 }

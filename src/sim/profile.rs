@@ -57,8 +57,8 @@ impl RapierStages {
         self.user_changes_s += s(&c.stages.user_changes);
         self.broad_phase_s += s(&c.cd.broad_phase_time) + s(&c.cd.final_broad_phase_time);
         self.narrow_phase_s += s(&c.cd.narrow_phase_time);
-        self.islands_s += s(&c.stages.island_construction_time)
-            + s(&c.stages.island_constraints_collection_time);
+        self.islands_s +=
+            s(&c.stages.island_construction_time) + s(&c.stages.island_constraints_collection_time);
         self.solver_s += s(&c.stages.solver_time);
         self.update_s += s(&c.stages.update_time);
         self.ccd_s += s(&c.stages.ccd_time);

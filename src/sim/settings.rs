@@ -84,6 +84,21 @@ pub struct SimSettings {
     pub anchored: bool,
 }
 
+impl SimSettings {
+    /// Whether `other` can share a Rapier world with these settings: the same step, solver
+    /// iterations, contact softness and prediction distance (the world's integration
+    /// parameters); the rest (geometry, friction, restitution, impact mode, frame, anchoring)
+    /// belongs to each case's own bodies.
+    pub fn same_world(&self, other: &SimSettings) -> bool {
+        self.dt == other.dt
+            && self.substeps == other.substeps
+            && self.pgs_iterations == other.pgs_iterations
+            && self.contact_hz == other.contact_hz
+            && self.contact_damping == other.contact_damping
+            && self.prediction_distance == other.prediction_distance
+    }
+}
+
 impl Default for SimSettings {
     fn default() -> Self {
         SimSettings {
