@@ -266,10 +266,10 @@ pub fn run_sweep(
     )
 }
 
-/// Rapier cases stepped together in one world by default ([`run_cases`]): measured with
-/// `tankrock bench` (the FE sweep's cost per case falls from 1 to 8 cases a world and
-/// little after; `tests/README.md`, "Speed").
-pub const DEFAULT_BATCH: usize = 8;
+/// Rapier cases stepped together in one world by default ([`run_cases`]). Measured (64-case
+/// FE sweep, 2 threads, best of 3): 1000 cases in 119 s one case a world, 48 s at 8, 45 s
+/// at 16, 47 s at 32 (`tests/README.md`, "Speed").
+pub const DEFAULT_BATCH: usize = 16;
 
 /// Runs the listed cases on `jobs` threads and returns their rows in the order of `cases`;
 /// `on_row(index, row)` receives each row as soon as it is done (from any thread), e.g. to

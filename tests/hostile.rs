@@ -309,6 +309,10 @@ fn a_killed_sweep_resumes_to_the_same_file() {
         "restitution=0,0.5",
         "--jobs",
         "1",
+        // Rows reach the partial file as each batch of cases ends: pairs here, so that a
+        // kill lands between them.
+        "--batch",
+        "2",
     ];
     let full = dir.join("full.csv");
     let mut a = grid.to_vec();

@@ -22,8 +22,11 @@ wall s) of the Rapier tank and 2DOF scenes at the default settings, and of a bar
 scene with the same bodies and no ground motion, springs or probes; the overhead of our code \
 is the ratio of the two costs per step, measured in the same run. Then the throughput of an \
 FE-protocol sweep of the paper's tank (--sweep-cases cases over the amplitude) with the Rapier \
-scene and the direct integration on 1 and 2 threads, with the time 1000 cases would take. \
-Timings depend on the machine and its load: compare ratios, not absolute figures."
+scene one case a world and at the sweep's default batch (cases sharing one world), and with \
+the direct integration, on 1 and 2 threads, with the time 1000 cases would take; last, the \
+three speed targets of issue 21 against this run. --profile prints instead where a step of \
+the tank scene goes (needs a build with --features profile). Timings depend on the machine \
+and its load: compare ratios within one run, not absolute figures."
 )]
 pub struct Args {
     /// Simulated seconds per case.
@@ -32,8 +35,9 @@ pub struct Args {
     /// Rapier time step, s (default: the validated default of the scene).
     #[arg(long, value_name = "S")]
     pub dt: Option<f64>,
-    /// Cases of the sweep-throughput measurement (0: skip it).
-    #[arg(long, value_name = "N", default_value_t = 8)]
+    /// Cases of the sweep-throughput measurement (0: skip it); enough for a few batches
+    /// per thread.
+    #[arg(long, value_name = "N", default_value_t = 64)]
     pub sweep_cases: usize,
     /// Directory holding lng-51m.toml and twodof.toml.
     #[arg(long, value_name = "DIR", default_value = "models")]

@@ -50,7 +50,8 @@ pub struct Args {
     #[arg(long, value_name = "N", default_value_t = 2)]
     pub jobs: usize,
     /// Rapier cases stepped together in one world (1-32): they share Rapier's per-step cost;
-    /// the rows do not depend on it.
+    /// the rows do not depend on it. Rows reach FILE.partial as each batch ends, so a killed
+    /// sweep loses at most the batches it was running.
     #[arg(long, value_name = "N", default_value_t = sweep::DEFAULT_BATCH)]
     pub batch: usize,
     /// Run only shard K of N (1-based), e.g. 2/8; `auto` takes K/N from a Slurm job array,

@@ -267,15 +267,16 @@ impl Scene {
         }
     }
 
-    /// Height above the foundation top (m) and vertical velocity (m/s) of each rim point.
+    /// Height above the foundation top (m) and vertical velocity (m/s) of each rim point,
+    /// from the body's pose and velocity directly (this runs every step of a rocking phase;
+    /// the foundation moves horizontally only).
     pub(super) fn rim_motion(&self) -> [(f64, f64); 2] {
-        let (pos, vel) = self.generalized();
-        [Edge::Left, Edge::Right].map(|e| {
-            let p = planar::rim(&self.mech, e);
-            (
-                planar::point(&pos, p).1,
-                planar::point_velocity(&pos, &vel, p).1,
-            )
+        let body = &self.world.bodies[self.body];
+        let top = self.world.bodies[self.foundation].translation().y + 1.0;
+        let b = self.mech.half_width;
+        [-b, b].map(|x| {
+            let p = body.position().transform_point(Vector::new(x, 0.0, 0.0));
+            (p.y - top, body.velocity_at_point(p).y)
         })
     }
 

@@ -533,6 +533,14 @@ impl Scene {
         )
     }
 
+    /// Height of the two rim points above the foundation top (left, right), m: from the pose
+    /// directly (no angle, no trigonometry: this runs every step).
+    fn rim_heights(&self) -> [f64; 2] {
+        let (l, r) = self.rim_points();
+        let top = self.world.bodies[self.foundation].translation().y + 1.0;
+        [l.y - top, r.y - top]
+    }
+
     /// Spring stretch and rate.
     fn spring_state(&self) -> Option<(f64, f64)> {
         let o = self.mech.oscillator.as_ref()?;
@@ -697,7 +705,7 @@ impl Scene {
     fn update_contact(&mut self, dt: f64, last: f64) {
         let t = self.t;
         let t_impact = self.resolved.map(|r| t - dt + r.tau);
-        let heights = self.rim_motion().map(|(y, _)| y);
+        let heights = self.rim_heights();
         let force = [
             self.contact.normal_left / last,
             self.contact.normal_right / last,
