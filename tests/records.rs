@@ -26,6 +26,42 @@ fn bundled_el_centro_reads() {
     assert!((r.times[i] - 2.15).abs() < 0.05, "peak at {} s", r.times[i]);
 }
 
+/// The other two components of the same record (`models/records/README.md`): the 270
+/// component (same processing as the 180 one, 4000 points) and the NGA-West2 vertical one
+/// (5378 points, a header with a trailing comma); the peaks the README states (0.2148 g at
+/// 11.48 s, 0.1781 g at 3.37 s) read from the files' own values, to the README's digits.
+#[test]
+fn bundled_el_centro_270_and_up_read() {
+    for (file, n, peak_g, at) in [
+        ("elcentro-1940-270.AT2", 4000, 0.2148, 11.48),
+        ("elcentro-1940-up.AT2", 5378, 0.1781, 3.37),
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("models/records")
+            .join(file);
+        let r = excitation::read_at2(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(r.accel.len(), n, "{file}: points");
+        assert_eq!(r.uniform_dt(), Some(0.01), "{file}: step");
+        let (i, pga) = r.accel.iter().enumerate().fold((0, 0.0f64), |m, (i, a)| {
+            if a.abs() > m.1 {
+                (i, a.abs())
+            } else {
+                m
+            }
+        });
+        let g = pga / G_STANDARD;
+        assert!(
+            (g - peak_g).abs() < 5e-5,
+            "{file}: PGA {g} g, README {peak_g} g"
+        );
+        assert!(
+            (r.times[i] - at).abs() < 0.006,
+            "{file}: peak at {} s, README {at} s",
+            r.times[i]
+        );
+    }
+}
+
 const BODY: &str = "  .1000000E-01  -.2000000E-01   .3000000E-01\n";
 
 #[test]
