@@ -29,6 +29,7 @@ pub mod events;
 pub mod excitation;
 pub mod figure;
 pub mod fluid;
+pub mod hybrid;
 pub mod impact;
 pub mod integrate;
 pub mod magnification;

@@ -51,6 +51,7 @@
 
 use crate::events::{EventLog, Events};
 use crate::excitation::GroundMotion;
+use crate::hybrid::{self, Flow, HybridFailure, HybridSettings, HybridState, HybridSystem};
 use crate::impact::{self, Law};
 use crate::integrate::{self, Tolerances};
 pub use crate::mechanism::InitialState;
@@ -541,7 +542,7 @@ pub fn simulate(
         mu: settings.law.friction,
     };
     let b = m.half_width;
-    let mut phase = if init.theta > 0.0 || (init.theta == 0.0 && init.omega > 0.0) {
+    let phase = if init.theta > 0.0 || (init.theta == 0.0 && init.omega > 0.0) {
         Phase::Pivot {
             edge: Edge::Left,
             x: -b,
@@ -554,7 +555,7 @@ pub fn simulate(
     } else {
         Phase::Held { x: 0.0, until: 0.0 }
     };
-    let mut y = sys.project(
+    let y = sys.project(
         phase,
         &join(
             &[0.0, 0.0, init.theta, init.q, 0.0],
@@ -563,122 +564,103 @@ pub fn simulate(
     );
     let mut log = EventLog::new(phase.touching()).with_base_width(2.0 * b);
     let dt_out = settings.output_dt;
-    let n_out = (t_end / dt_out).round() as usize;
-    let mut series = Series::with_capacity(n_out + 1);
-    let mut next_out = 0usize;
+    let mut series = Series::with_capacity((t_end / dt_out).round() as usize + 1);
     let mut impulses: Vec<(f64, f64)> = Vec::new();
-    let breaks: Vec<f64> = ground
-        .breakpoints()
-        .into_iter()
-        .filter(|b| *b > 0.0 && *b < t_end)
-        .collect();
-    let mut t = 0.0;
-    let mut h = settings.tol.max_step.min(1e-4);
-    let mut stalls = 0usize;
-    let mut taken = 0usize;
+    let run = HybridSettings {
+        t_end,
+        output_dt: dt_out,
+        tol: settings.tol,
+        max_steps: settings.max_steps,
+        breakpoints: ground
+            .breakpoints()
+            .into_iter()
+            .filter(|b| *b > 0.0 && *b < t_end)
+            .collect(),
+        stall_advance: STALL_ADVANCE,
+    };
+    let mut failed = None;
+    let reached = hybrid::run(
+        &sys,
+        phase,
+        y,
+        &run,
+        |ph, ts, ys| series.push(&sys.sample(ph, ts, ys)),
+        |s, event| match sys.on_event(s, event, settings, &mut log, &mut impulses) {
+            Ok(flow) => flow,
+            Err(e) => {
+                failed = Some(e);
+                Flow::Stop
+            }
+        },
+    )?;
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    hybrid::add_impulses(&mut series.theta_ddot, &impulses, dt_out);
+    let events = log.finish(series.t.last().copied().unwrap_or(reached));
+    Ok(OdeRun { series, events })
+}
 
-    series.push(&sys.sample(phase, 0.0, &y));
-    next_out += 1;
-    while t < t_end {
-        let stop = match sys.due(phase, t, &y) {
-            Some(i) => integrate::Stop {
-                t,
-                y,
-                event: Some(i),
-                h,
-            },
-            None => {
-                let mut limit = breaks
-                    .iter()
-                    .copied()
-                    .find(|&b| b > t + 1e-14)
-                    .unwrap_or(t_end);
-                if let Phase::Held { until, .. } = phase {
-                    if until > t {
-                        limit = limit.min(until);
-                    }
-                }
-                let ph = phase;
-                integrate::advance(
-                    |tt, yy| sys.deriv(ph, tt, yy),
-                    |tt, yy| sys.events(ph, tt, yy),
-                    t,
-                    y,
-                    limit,
-                    h,
-                    &settings.tol,
-                    |step| {
-                        taken += 1;
-                        while next_out <= n_out && next_out as f64 * dt_out <= step.t1 + 1e-12 {
-                            let ts = next_out as f64 * dt_out;
-                            series.push(&sys.sample(ph, ts, &step.eval(ts)));
-                            next_out += 1;
-                        }
-                    },
-                )?
-            }
-        };
-        if let Some(max) = settings.max_steps.filter(|&max| taken > max) {
-            return Err(OdeError::Budget { max, t: stop.t });
-        }
-        if stop.t > t + STALL_ADVANCE {
-            stalls = 0;
-        } else {
-            stalls += 1;
-            if stalls > 10_000 {
-                return Err(OdeError::ImpactLoop(stalls, t));
-            }
-        }
-        t = stop.t;
-        h = stop.h;
-        y = sys.project(phase, &stop.y);
-        let Some(event) = stop.event else { continue };
-        let (pos, vel) = split(&y);
-        match (phase, event) {
+impl System<'_> {
+    /// An event of the phase at `s`: onset, a landing, lift-off, overturning, an impact in
+    /// flight; the state and phase after it go back into `s`, the facts into `log`, the jump
+    /// of angular velocity into `impulses`.
+    fn on_event(
+        &self,
+        s: &mut HybridState<Phase, { 2 * N }>,
+        event: usize,
+        settings: &OdeSettings,
+        log: &mut EventLog,
+        impulses: &mut Vec<(f64, f64)>,
+    ) -> Result<Flow, OdeError> {
+        let m = self.m;
+        let t = s.t;
+        let (pos, vel) = split(&s.y);
+        match (s.phase, event) {
             (Phase::Held { x, .. }, i @ (0 | 1)) => {
                 // Onset: the edge whose contact force reached zero lifts.
                 let pivot = if i == 0 { Edge::Left } else { Edge::Right };
-                phase = Phase::Pivot {
+                s.phase = Phase::Pivot {
                     edge: pivot,
                     x: x + planar::rim(m, pivot).0,
                 };
-                y = sys.project(phase, &y);
-                log.contact(t, phase.touching(), [0.0, 0.0]);
+                s.y = self.project(s.phase, &s.y);
+                log.contact(t, s.phase.touching(), [0.0, 0.0]);
             }
             (Phase::Pivot { edge, .. }, 0) => {
                 // The other edge lands.
                 let w_before = vel[THETA];
                 let mut pos0 = pos;
                 pos0[THETA] = 0.0;
-                let y0 = sys.project(phase, &join(&pos0, &vel));
-                let (y1, next) = sys.impact(t, &y0, [true, true], Some(edge), settings);
+                let y0 = self.project(s.phase, &join(&pos0, &vel));
+                let (y1, next) = self.impact(t, &y0, [true, true], Some(edge), settings);
                 let w_after = y1[N + THETA];
                 impulses.push((t, w_after - w_before));
                 log.impact(t, edge.other(), w_before, w_after);
-                phase = next;
-                y = y1;
+                s.phase = next;
+                s.y = y1;
                 // Short first steps resolve a short rebound.
-                h = h.min(1e-6);
-                log.contact(t, phase.touching(), sys.rim_heights(&split(&y).0));
+                s.h = s.h.min(1e-6);
+                log.contact(t, s.phase.touching(), self.rim_heights(&split(&s.y).0));
             }
             (Phase::Pivot { .. }, 1) => {
                 // The pivot would have to pull: the body leaves the ground.
-                phase = Phase::Free;
-                log.contact(t, phase.touching(), sys.rim_heights(&pos));
+                s.phase = Phase::Free;
+                log.contact(t, s.phase.touching(), self.rim_heights(&pos));
             }
             (Phase::Pivot { edge, .. }, 2) => {
                 log.overturned(t, edge);
-                break;
+                return Ok(Flow::Stop);
             }
             (Phase::Held { .. } | Phase::Pivot { .. }, _) => {
-                return Err(OdeError::Slides { t, mu: sys.mu });
+                return Err(OdeError::Slides { t, mu: self.mu });
             }
             (Phase::Free, i) => {
-                let heights = sys.rim_heights(&pos);
+                let heights = self.rim_heights(&pos);
                 let candidates: [bool; 2] =
                     std::array::from_fn(|k| k == i || heights[k].abs() < 1e-9);
                 let w_before = vel[THETA];
-                let (y1, next) = sys.impact(t, &y, candidates, None, settings);
+                let (y1, next) = self.impact(t, &s.y, candidates, None, settings);
                 let w_after = y1[N + THETA];
                 impulses.push((t, w_after - w_before));
                 for (k, e) in [Edge::Left, Edge::Right].into_iter().enumerate() {
@@ -686,21 +668,46 @@ pub fn simulate(
                         log.impact(t, e, w_before, w_after);
                     }
                 }
-                phase = next;
-                y = y1;
-                h = h.min(1e-6);
-                log.contact(t, phase.touching(), sys.rim_heights(&split(&y).0));
+                s.phase = next;
+                s.y = y1;
+                s.h = s.h.min(1e-6);
+                log.contact(t, s.phase.touching(), self.rim_heights(&split(&s.y).0));
             }
         }
+        Ok(Flow::Continue)
     }
-    // The raw angular acceleration carries each landing impulse as a one-sample spike of the
-    // same area (what differencing a sampled angular velocity does).
-    for (ti, dw) in impulses {
-        let idx = ((ti / dt_out).round() as usize).min(series.len().saturating_sub(1));
-        series.theta_ddot[idx] += dw / dt_out;
+}
+
+impl HybridSystem<{ 2 * N }, 4> for System<'_> {
+    type Phase = Phase;
+    fn deriv(&self, phase: Phase, t: f64, y: &State) -> State {
+        System::deriv(self, phase, t, y)
     }
-    let events = log.finish(series.t.last().copied().unwrap_or(t));
-    Ok(OdeRun { series, events })
+    fn events(&self, phase: Phase, t: f64, y: &State) -> [f64; 4] {
+        System::events(self, phase, t, y)
+    }
+    fn due(&self, phase: Phase, t: f64, y: &State) -> Option<usize> {
+        System::due(self, phase, t, y)
+    }
+    fn phase_end(&self, phase: Phase) -> Option<f64> {
+        match phase {
+            Phase::Held { until, .. } => Some(until),
+            _ => None,
+        }
+    }
+    fn project(&self, phase: Phase, y: &State) -> State {
+        System::project(self, phase, y)
+    }
+}
+
+impl From<HybridFailure> for OdeError {
+    fn from(f: HybridFailure) -> Self {
+        match f {
+            HybridFailure::Integrator(f) => f.into(),
+            HybridFailure::Budget { max, t } => OdeError::Budget { max, t },
+            HybridFailure::Stalled { stalls, t } => OdeError::ImpactLoop(stalls, t),
+        }
+    }
 }
 
 #[cfg(test)]

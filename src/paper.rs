@@ -58,6 +58,7 @@
 
 use crate::events::{EventLog, Events};
 use crate::excitation::GroundMotion;
+use crate::hybrid::{self, Flow, HybridFailure, HybridSettings, HybridState, HybridSystem};
 use crate::impact::{REST_SPEED, REST_TIME};
 use crate::integrate::{self, Tolerances};
 use crate::model::TankModel;
@@ -600,126 +601,93 @@ pub fn simulate(
 ) -> Result<PaperRun, PaperError> {
     let sys = System { p, ground };
     let dt_out = settings.output_dt;
-    let n_out = (t_end / dt_out).round() as usize;
-    let mut series = Series::with_capacity(n_out + 1);
+    let mut series = Series::with_capacity((t_end / dt_out).round() as usize + 1);
     let mut log = EventLog::new([true, true]).with_base_width(p.d);
-    let mut phase = Phase::Anchored { until: 0.0 };
-    let mut y: State = [0.0; 6];
-    let mut t = 0.0;
-    let mut h = settings.tol.max_step.min(1e-4);
-    let mut next_out = 1usize;
     let mut impulses: Vec<(f64, f64)> = Vec::new();
     let mut onset_eq8: Option<(f64, Edge)> = None;
-    let breaks: Vec<f64> = ground
-        .breakpoints()
-        .into_iter()
-        .filter(|b| *b > 0.0 && *b < t_end)
-        .collect();
-    series.push(&sys.sample(phase, 0.0, &y));
-    let mut stalls = 0usize;
-    let mut taken = 0usize;
-    while t < t_end {
-        let now = sys.events(phase, t, &y);
-        let due = match phase {
-            Phase::Anchored { .. } => (0..2).find(|&i| now[i] < 0.0),
-            Phase::Pivot(e) => (now[1] < 0.0)
-                .then_some(1)
-                .or_else(|| (now[0] < 0.0 && side(e) * y[1] < 0.0).then_some(0)),
-        };
-        let stop = match due {
-            Some(i) => integrate::Stop {
-                t,
-                y,
-                event: Some(i),
-                h,
-            },
-            None => {
-                let mut limit = breaks
-                    .iter()
-                    .copied()
-                    .find(|&b| b > t + 1e-14)
-                    .unwrap_or(t_end);
-                if let Phase::Anchored { until } = phase {
-                    if until > t {
-                        limit = limit.min(until);
-                    }
-                }
-                let ph = phase;
-                integrate::advance(
-                    |tt, yy| sys.deriv(ph, tt, yy),
-                    |tt, yy| sys.events(ph, tt, yy),
-                    t,
-                    y,
-                    limit,
-                    h,
-                    &settings.tol,
-                    |step| {
-                        taken += 1;
-                        while next_out <= n_out && next_out as f64 * dt_out <= step.t1 + 1e-12 {
-                            let ts = next_out as f64 * dt_out;
-                            let ys = step.eval(ts);
-                            let smp = sys.sample(ph, ts, &ys);
-                            if onset_eq8.is_none() && matches!(ph, Phase::Anchored { .. }) {
-                                // Eq. (8): OM = m_b H_b (x1'' + z'') + (m_rf H_rf + m_sh H_sh) z''.
-                                let om = p.m_b * p.h_b * smp.bulging_abs_accel
-                                    + p.mh_rf_sh * smp.ground_accel;
-                                let rm = p.m_rf_sh * p.d * sys.g(ts) / 2.0;
-                                if om.abs() > rm && rm > 0.0 {
-                                    // OM > 0 (counter-clockwise) tips it onto the left edge:
-                                    // the right edge would lift.
-                                    let e = if om > 0.0 { Edge::Right } else { Edge::Left };
-                                    onset_eq8 = Some((ts, e));
-                                }
-                            }
-                            series.push(&smp);
-                            next_out += 1;
-                        }
-                    },
-                )?
+    let run = HybridSettings {
+        t_end,
+        output_dt: dt_out,
+        tol: settings.tol,
+        max_steps: settings.max_steps,
+        breakpoints: ground
+            .breakpoints()
+            .into_iter()
+            .filter(|b| *b > 0.0 && *b < t_end)
+            .collect(),
+        stall_advance: 1e-12,
+    };
+    let reached = hybrid::run(
+        &sys,
+        Phase::Anchored { until: 0.0 },
+        [0.0; 6],
+        &run,
+        |ph, ts, ys| {
+            let smp = sys.sample(ph, ts, ys);
+            if onset_eq8.is_none() && matches!(ph, Phase::Anchored { .. }) && ts > 0.0 {
+                onset_eq8 = sys.eq8_onset(ts, &smp);
             }
-        };
-        if let Some(max) = settings.max_steps.filter(|&max| taken > max) {
-            return Err(PaperError::Budget { max, t: stop.t });
-        }
-        if stop.t > t + 1e-12 {
-            stalls = 0;
-        } else {
-            stalls += 1;
-            if stalls > 10_000 {
-                return Err(PaperError::Integration {
-                    t,
-                    what: "a rebound sequence that does not end",
-                });
-            }
-        }
-        t = stop.t;
-        h = stop.h;
-        y = stop.y;
-        let Some(event) = stop.event else { continue };
-        match (phase, event) {
+            series.push(&smp);
+        },
+        |s, event| sys.on_event(s, event, settings.restitution, &mut log, &mut impulses),
+    )?;
+    hybrid::add_impulses(&mut series.theta_ddot, &impulses, dt_out);
+    let events = log.finish(series.t.last().copied().unwrap_or(reached));
+    Ok(PaperRun {
+        series,
+        events,
+        onset_eq8,
+    })
+}
+
+impl System<'_> {
+    /// The paper's onset criterion at sample `smp` (time `ts`, anchored): Eq. (8)'s
+    /// overturning moment `OM = m_b H_b (x1'' + z'') + (m_rf H_rf + m_sh H_sh) z''` beyond the
+    /// restoring `m_rf_sh D g / 2`, with the edge it lifts.
+    fn eq8_onset(&self, ts: f64, smp: &Sample) -> Option<(f64, Edge)> {
+        let p = self.p;
+        let om = p.m_b * p.h_b * smp.bulging_abs_accel + p.mh_rf_sh * smp.ground_accel;
+        let rm = p.m_rf_sh * p.d * self.g(ts) / 2.0;
+        // OM > 0 (counter-clockwise) tips it onto the left edge: the right edge would lift.
+        (om.abs() > rm && rm > 0.0).then(|| (ts, if om > 0.0 { Edge::Right } else { Edge::Left }))
+    }
+
+    /// An event of the phase at `s`: the onset (an edge lifts), a landing (`theta'+ = -e
+    /// theta'-`, ended by the rest rule), overturning.
+    fn on_event(
+        &self,
+        s: &mut HybridState<Phase, 6>,
+        event: usize,
+        restitution: f64,
+        log: &mut EventLog,
+        impulses: &mut Vec<(f64, f64)>,
+    ) -> Flow {
+        let t = s.t;
+        match (s.phase, event) {
             (Phase::Anchored { .. }, i) => {
                 let pivot = if i == 0 { Edge::Left } else { Edge::Right };
-                phase = Phase::Pivot(pivot);
-                y[0] = 0.0;
-                y[1] = 0.0;
-                log.contact(t, phase.touching(), [0.0, 0.0]);
+                s.phase = Phase::Pivot(pivot);
+                s.y[0] = 0.0;
+                s.y[1] = 0.0;
+                log.contact(t, s.phase.touching(), [0.0, 0.0]);
             }
             (Phase::Pivot(e), 0) => {
                 // The lifted edge lands: theta'+ = -e theta'-, x1' continuous.
+                let y = &mut s.y;
                 let w_before = y[1];
-                let mut w_after = -settings.restitution * w_before;
+                let mut w_after = -restitution * w_before;
                 y[0] = 0.0;
                 let probe = [0.0, w_after, y[2], y[3], y[4], y[5]];
-                let thdd = sys.accel(phase, t, &probe).0;
+                let thdd = self.accel(s.phase, t, &probe).0;
                 let flight = if side(e) * thdd < 0.0 {
                     2.0 * w_after.abs() / thdd.abs()
                 } else {
                     f64::INFINITY
                 };
                 let mut hold = 0.0;
-                if w_after.abs() * p.d < REST_SPEED || flight < REST_TIME {
-                    if settings.restitution < 1.0 && flight.is_finite() {
-                        hold = flight / (1.0 - settings.restitution);
+                if w_after.abs() * self.p.d < REST_SPEED || flight < REST_TIME {
+                    if restitution < 1.0 && flight.is_finite() {
+                        hold = flight / (1.0 - restitution);
                     }
                     w_after = 0.0;
                 }
@@ -727,27 +695,58 @@ pub fn simulate(
                 impulses.push((t, w_after - w_before));
                 log.impact(t, e.other(), w_before, w_after);
                 if w_after == 0.0 {
-                    phase = Phase::Anchored { until: t + hold };
+                    s.phase = Phase::Anchored { until: t + hold };
                 }
-                log.contact(t, phase.touching(), [0.0, 0.0]);
-                h = h.min(1e-6);
+                log.contact(t, s.phase.touching(), [0.0, 0.0]);
+                s.h = s.h.min(1e-6);
             }
             (Phase::Pivot(e), _) => {
                 log.overturned(t, e);
-                break;
+                return Flow::Stop;
             }
         }
+        Flow::Continue
     }
-    for (ti, dw) in impulses {
-        let idx = ((ti / dt_out).round() as usize).min(series.len().saturating_sub(1));
-        series.theta_ddot[idx] += dw / dt_out;
+}
+
+impl HybridSystem<6, 2> for System<'_> {
+    type Phase = Phase;
+    fn deriv(&self, phase: Phase, t: f64, y: &State) -> State {
+        System::deriv(self, phase, t, y)
     }
-    let events = log.finish(series.t.last().copied().unwrap_or(t));
-    Ok(PaperRun {
-        series,
-        events,
-        onset_eq8,
-    })
+    fn events(&self, phase: Phase, t: f64, y: &State) -> [f64; 2] {
+        System::events(self, phase, t, y)
+    }
+    /// Anchored: an edge whose contact force is already negative; pivoting: the overturning
+    /// event, or the lifted edge below the ground and approaching.
+    fn due(&self, phase: Phase, t: f64, y: &State) -> Option<usize> {
+        let now = System::events(self, phase, t, y);
+        match phase {
+            Phase::Anchored { .. } => (0..2).find(|&i| now[i] < 0.0),
+            Phase::Pivot(e) => (now[1] < 0.0)
+                .then_some(1)
+                .or_else(|| (now[0] < 0.0 && side(e) * y[1] < 0.0).then_some(0)),
+        }
+    }
+    fn phase_end(&self, phase: Phase) -> Option<f64> {
+        match phase {
+            Phase::Anchored { until } => Some(until),
+            Phase::Pivot(_) => None,
+        }
+    }
+}
+
+impl From<HybridFailure> for PaperError {
+    fn from(f: HybridFailure) -> Self {
+        match f {
+            HybridFailure::Integrator(f) => f.into(),
+            HybridFailure::Budget { max, t } => PaperError::Budget { max, t },
+            HybridFailure::Stalled { t, .. } => PaperError::Integration {
+                t,
+                what: "a rebound sequence that does not end",
+            },
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,292 @@
+//! The event-driven (hybrid) integration loop of the direct engines ([`crate::ode`], the
+//! direct integration of the mechanism, and [`crate::paper`], the paper's Eq. 6-7): smooth
+//! motion in one contact phase by [`integrate::advance`] up to the next event, the ground
+//! motion's next breakpoint or the end of a hold, samples on the output grid, and the
+//! engine's own handling of each event (onset, landing, lift-off, overturning).
+//!
+//! The loop also guards the run: a step budget ([`HybridSettings::max_steps`]) and a stall
+//! (events that keep firing without time advancing, [`HybridSettings::stall_advance`]).
+
+use crate::integrate::{self, Failure, Step, Tolerances};
+
+/// A system whose equations change with a discrete phase (its contact state).
+pub trait HybridSystem<const K: usize, const M: usize> {
+    /// The contact phase.
+    type Phase: Copy;
+    /// Right-hand side `y'` in `phase`.
+    fn deriv(&self, phase: Self::Phase, t: f64, y: &[f64; K]) -> [f64; K];
+    /// The `M` event functions of `phase` (an event fires where one crosses to zero or below).
+    fn events(&self, phase: Self::Phase, t: f64, y: &[f64; K]) -> [f64; M];
+    /// An event that is already due at `(t, y)` (it fires without a step being taken).
+    fn due(&self, phase: Self::Phase, t: f64, y: &[f64; K]) -> Option<usize>;
+    /// The time `phase` ends at the latest (a hold after a rebound sequence), if any.
+    fn phase_end(&self, phase: Self::Phase) -> Option<f64>;
+    /// The state put back on the constraints of `phase` after each stop (as it is by
+    /// default).
+    fn project(&self, _phase: Self::Phase, y: &[f64; K]) -> [f64; K] {
+        *y
+    }
+}
+
+/// Settings of [`run`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct HybridSettings {
+    /// End time, s.
+    pub t_end: f64,
+    /// Output interval, s: samples at `k * output_dt` for `k = 0 ..= round(t_end / output_dt)`.
+    pub output_dt: f64,
+    /// Tolerances of the integrator.
+    pub tol: Tolerances,
+    /// Largest number of accepted steps (`None`: no budget).
+    pub max_steps: Option<usize>,
+    /// The ground motion's breakpoints in `(0, t_end)`, where no step may straddle.
+    pub breakpoints: Vec<f64>,
+    /// A stop that advances time by no more than this (s) counts as a stall.
+    pub stall_advance: f64,
+}
+
+/// The run's state, as an event handler sees and changes it.
+#[derive(Debug, Clone, Copy)]
+pub struct HybridState<P, const K: usize> {
+    /// Time, s.
+    pub t: f64,
+    /// State.
+    pub y: [f64; K],
+    /// The step size to continue with, s.
+    pub h: f64,
+    /// The contact phase.
+    pub phase: P,
+}
+
+/// What the loop does after an event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Flow {
+    /// Go on.
+    Continue,
+    /// End the run here (the body overturned).
+    Stop,
+}
+
+/// Why [`run`] failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HybridFailure {
+    /// The integrator failed.
+    Integrator(Failure),
+    /// More accepted steps than the budget by `t` (s).
+    Budget {
+        /// The budget.
+        max: usize,
+        /// Time reached, s.
+        t: f64,
+    },
+    /// More than [`MAX_STALLS`] stops in a row without time advancing, at `t` (s).
+    Stalled {
+        /// Stops in a row.
+        stalls: usize,
+        /// Time, s.
+        t: f64,
+    },
+}
+
+/// Stops in a row without time advancing before [`run`] gives up.
+pub const MAX_STALLS: usize = 10_000;
+
+/// Integrates `sys` from `t = 0`, `y0` in `phase0` to `settings.t_end`, or until `on_event`
+/// says [`Flow::Stop`]. `sample(phase, t, y)` receives the solution at every output time, the
+/// first at `t = 0`; `on_event(state, i)` handles event `i` of the phase at `state` (and may
+/// change the state, its phase and the step size). Returns the time reached.
+pub fn run<S, const K: usize, const M: usize>(
+    sys: &S,
+    phase0: S::Phase,
+    y0: [f64; K],
+    settings: &HybridSettings,
+    mut sample: impl FnMut(S::Phase, f64, &[f64; K]),
+    mut on_event: impl FnMut(&mut HybridState<S::Phase, K>, usize) -> Flow,
+) -> Result<f64, HybridFailure>
+where
+    S: HybridSystem<K, M>,
+{
+    let dt_out = settings.output_dt;
+    let n_out = (settings.t_end / dt_out).round() as usize;
+    let mut next_out = 0usize;
+    let mut s = HybridState {
+        t: 0.0,
+        y: y0,
+        h: settings.tol.max_step.min(1e-4),
+        phase: phase0,
+    };
+    let mut stalls = 0usize;
+    let mut taken = 0usize;
+    sample(s.phase, 0.0, &s.y);
+    next_out += 1;
+    while s.t < settings.t_end {
+        let stop = match sys.due(s.phase, s.t, &s.y) {
+            Some(i) => integrate::Stop {
+                t: s.t,
+                y: s.y,
+                event: Some(i),
+                h: s.h,
+            },
+            None => {
+                let mut limit = settings
+                    .breakpoints
+                    .iter()
+                    .copied()
+                    .find(|&b| b > s.t + 1e-14)
+                    .unwrap_or(settings.t_end);
+                if let Some(until) = sys.phase_end(s.phase).filter(|&u| u > s.t) {
+                    limit = limit.min(until);
+                }
+                let ph = s.phase;
+                integrate::advance(
+                    |tt, yy| sys.deriv(ph, tt, yy),
+                    |tt, yy| sys.events(ph, tt, yy),
+                    s.t,
+                    s.y,
+                    limit,
+                    s.h,
+                    &settings.tol,
+                    |step: &Step<K>| {
+                        taken += 1;
+                        while next_out <= n_out && next_out as f64 * dt_out <= step.t1 + 1e-12 {
+                            let ts = next_out as f64 * dt_out;
+                            sample(ph, ts, &step.eval(ts));
+                            next_out += 1;
+                        }
+                    },
+                )
+                .map_err(HybridFailure::Integrator)?
+            }
+        };
+        if let Some(max) = settings.max_steps.filter(|&max| taken > max) {
+            return Err(HybridFailure::Budget { max, t: stop.t });
+        }
+        if stop.t > s.t + settings.stall_advance {
+            stalls = 0;
+        } else {
+            stalls += 1;
+            if stalls > MAX_STALLS {
+                return Err(HybridFailure::Stalled { stalls, t: s.t });
+            }
+        }
+        s.t = stop.t;
+        s.h = stop.h;
+        s.y = sys.project(s.phase, &stop.y);
+        let Some(event) = stop.event else { continue };
+        if on_event(&mut s, event) == Flow::Stop {
+            break;
+        }
+    }
+    Ok(s.t)
+}
+
+/// Adds each landing's jump of angular velocity `(t, dw)` to the sampled angular acceleration
+/// as a one-sample spike of the same area (what differencing a sampled angular velocity does,
+/// as Rapier's probes do).
+pub fn add_impulses(theta_ddot: &mut [f64], impulses: &[(f64, f64)], output_dt: f64) {
+    if theta_ddot.is_empty() {
+        return;
+    }
+    for &(ti, dw) in impulses {
+        let idx = ((ti / output_dt).round() as usize).min(theta_ddot.len().saturating_sub(1));
+        theta_ddot[idx] += dw / output_dt;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A ball dropped from 1 m onto the ground (height, velocity), one event: the height.
+    struct Ball {
+        /// An event due at every stop (to force a stall).
+        always_due: bool,
+    }
+
+    impl HybridSystem<2, 1> for Ball {
+        type Phase = ();
+        fn deriv(&self, _: (), _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [y[1], -9.81]
+        }
+        fn events(&self, _: (), _t: f64, y: &[f64; 2]) -> [f64; 1] {
+            [y[0]]
+        }
+        fn due(&self, _: (), _t: f64, _y: &[f64; 2]) -> Option<usize> {
+            self.always_due.then_some(0)
+        }
+        fn phase_end(&self, _: ()) -> Option<f64> {
+            None
+        }
+    }
+
+    fn settings(max_steps: Option<usize>) -> HybridSettings {
+        HybridSettings {
+            t_end: 2.0,
+            output_dt: 0.01,
+            tol: Tolerances::default(),
+            max_steps,
+            breakpoints: vec![0.5],
+            stall_advance: 1e-12,
+        }
+    }
+
+    /// Elastic bounces every `2 sqrt(2 / g)` after the first at `sqrt(2 / g)`, samples on the
+    /// whole grid: against the closed form to 1e-9 s.
+    #[test]
+    fn a_bouncing_ball_bounces_on_time() {
+        let mut samples = Vec::new();
+        let mut impacts = Vec::new();
+        let reached = run(
+            &Ball { always_due: false },
+            (),
+            [1.0, 0.0],
+            &settings(None),
+            |_, t, _| samples.push(t),
+            |s, _| {
+                impacts.push(s.t);
+                s.y = [0.0, -s.y[1]];
+                Flow::Continue
+            },
+        )
+        .unwrap();
+        assert_eq!(reached, 2.0);
+        assert_eq!(samples.len(), 201, "samples at 0, 0.01, ..., 2");
+        let t1 = (2.0f64 / 9.81).sqrt();
+        let expected: Vec<f64> = (0..)
+            .map(|k| t1 * (1.0 + 2.0 * k as f64))
+            .take_while(|&t| t < 2.0)
+            .collect();
+        assert_eq!(impacts.len(), expected.len(), "{impacts:?} vs {expected:?}");
+        for (a, b) in impacts.iter().zip(&expected) {
+            assert!((a - b).abs() < 1e-9, "impact at {a} s, closed form {b} s");
+        }
+    }
+
+    #[test]
+    fn a_stall_and_a_budget_are_failures() {
+        let stalled = run(
+            &Ball { always_due: true },
+            (),
+            [1.0, 0.0],
+            &settings(None),
+            |_, _, _| {},
+            |_, _| Flow::Continue,
+        );
+        assert!(
+            matches!(stalled, Err(HybridFailure::Stalled { stalls, t }) if stalls == MAX_STALLS + 1 && t == 0.0),
+            "{stalled:?}"
+        );
+        let budget = run(
+            &Ball { always_due: false },
+            (),
+            [1.0, 0.0],
+            &settings(Some(3)),
+            |_, _, _| {},
+            |_, _| Flow::Continue,
+        );
+        assert!(
+            matches!(budget, Err(HybridFailure::Budget { max: 3, .. })),
+            "{budget:?}"
+        );
+    }
+}
