@@ -40,6 +40,7 @@ mod contact;
 mod landing;
 pub use landing::DEAD_STOP_HOLD_STEPS;
 mod batch;
+mod build;
 mod profile;
 mod record;
 mod settings;
@@ -55,6 +56,7 @@ use crate::excitation::GroundMotion;
 use crate::mechanism::{InitialState, Mechanism, OscillatorMode};
 use crate::planar;
 use crate::probe::{Edge, Sample, Support};
+use build::Horizontal;
 use contact::ContactReading;
 
 /// An error of the Rapier simulation.
@@ -75,37 +77,6 @@ pub enum SimError {
 
 /// Fewest steps per period of the oscillator (its spring force is explicit per step).
 pub const STEPS_PER_SPRING_PERIOD: f64 = 20.0;
-
-/// A mass that moves horizontally only, tied by an explicit spring to the body (the sloshing
-/// mass; the horizontal bulging mass is built the same way).
-#[derive(Debug, Clone, Copy)]
-struct Horizontal {
-    body: RigidBodyHandle,
-    /// Its x at rest, m.
-    rest_x: f64,
-    /// The x of the body point it is tied to at rest, m.
-    attach_rest_x: f64,
-}
-
-/// A dynamic body of mass `o.mass` at height `o.height` that moves along x only, without
-/// weight, starting at `x` with the base's velocity `vx`.
-fn horizontal_mass(o: &crate::mechanism::Oscillator, x: f64, vx: f64) -> RigidBodyBuilder {
-    RigidBodyBuilder::dynamic()
-        .translation(Vector::new(x, o.height, 0.0))
-        .locked_axes(
-            LockedAxes::TRANSLATION_LOCKED_Y
-                | LockedAxes::TRANSLATION_LOCKED_Z
-                | LockedAxes::ROTATION_LOCKED,
-        )
-        .gravity_scale(0.0)
-        .additional_mass_properties(MassProperties::new(
-            Vector::ZERO,
-            o.mass,
-            Vector::new(1.0, 1.0, 1.0),
-        ))
-        .linvel(Vector::new(vx, 0.0, 0.0))
-        .can_sleep(false)
-}
 
 /// The Rapier scene of one mechanism under one ground motion.
 pub struct Scene {
@@ -240,165 +211,20 @@ impl Scene {
         settings: &SimSettings,
         init: InitialState,
     ) -> Result<Self, SimError> {
-        check_settings(settings)?;
-        if let Some(o) = mech.oscillator {
-            // The spring force is explicit, set once per step: symplectic Euler is stable
-            // below dt = T / pi and accurate to a per cent below T / 20.
-            if o.period < STEPS_PER_SPRING_PERIOD * settings.dt {
-                return Err(SimError::Setting(format!(
-                    "the oscillator's period {} s spans fewer than {STEPS_PER_SPRING_PERIOD} steps of dt = {} s: its explicit spring force would be inaccurate or unstable; lower --dt to {} s or less",
-                    o.period,
-                    settings.dt,
-                    o.period / STEPS_PER_SPRING_PERIOD
-                )));
-            }
-        }
-        if ![init.theta, init.omega, init.q, init.q_dot]
-            .iter()
-            .all(|v| v.is_finite())
-        {
-            return Err(SimError::Setting(format!(
-                "the initial state must be finite, got theta {} rad, omega {} rad/s, q {} m, q' {} m/s",
-                init.theta, init.omega, init.q, init.q_dot
-            )));
-        }
+        build::check(mech, settings, init)?;
         let groups = collision_groups(slot)?;
         let base = base_collider(mech, settings)?;
         let weight = ground.gravity(mech.g, 0.0);
         let mut world = std::mem::replace(shared, Box::new(PhysicsWorld::new()));
-        let b = mech.half_width;
-        let extent = 4.0 * b.max(mech.body_height) + 10.0;
-        let foundation_builder =
-            match settings.frame {
-                Frame::Ground => RigidBodyBuilder::fixed(),
-                Frame::Inertial => RigidBodyBuilder::kinematic_velocity_based()
-                    .linvel(Vector::new(ground.velocity(0.0), 0.0, 0.0)),
-            }
-            .translation(Vector::new(0.0, -1.0, 0.0));
-        let foundation = world.insert_body(foundation_builder);
-        let foundation_collider = world.insert_collider(
-            ColliderBuilder::cuboid(extent, 1.0, extent)
-                .collision_groups(groups)
-                .friction(settings.friction)
-                .restitution(match settings.impact {
-                    ImpactMode::Law => 0.0,
-                    ImpactMode::Solver => settings.restitution,
-                })
-                .friction_combine_rule(CoefficientCombineRule::Max)
-                .restitution_combine_rule(CoefficientCombineRule::Max),
-            Some(foundation),
+        let (foundation, foundation_collider) =
+            build::insert_foundation(&mut world, mech, ground, settings, groups);
+        let pose = build::Pose0::of(mech, ground, settings, init);
+        let (body, body_collider) = build::insert_body(
+            &mut world, mech, settings, init, &pose, weight, groups, base,
         );
-
-        // Initial pose: rotate about the pivot edge.
-        let pivot_x = if init.theta > 0.0 { -b } else { b };
-        let (s, c) = init.theta.sin_cos();
-        let origin = Vector::new(pivot_x - c * pivot_x, -s * pivot_x, 0.0);
-        let rot = Rotation::from_rotation_z(init.theta);
-        // The body starts at rest relative to the foundation.
-        let base_v = match settings.frame {
-            Frame::Ground => 0.0,
-            Frame::Inertial => ground.velocity(0.0),
-        };
-        let com_local = Vector::new(0.0, mech.body_cg_height, 0.0);
-        let com_world = origin + rot * com_local;
-        let pivot_world = Vector::new(pivot_x, 0.0, 0.0);
-        let rel = com_world - pivot_world;
-        let com_vel = Vector::new(-init.omega * rel.y + base_v, init.omega * rel.x, 0.0);
-        let i = mech.body_inertia;
-        let body_builder = if settings.anchored {
-            RigidBodyBuilder::fixed()
-        } else {
-            RigidBodyBuilder::dynamic()
-        };
-        let body = world.insert_body(
-            body_builder
-                .pose(Pose::from_parts(origin, rot))
-                .locked_axes(LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y)
-                .gravity_scale(weight)
-                .additional_mass_properties(MassProperties::new(
-                    com_local,
-                    mech.body_mass,
-                    Vector::new(i, i, i),
-                ))
-                .linvel(com_vel)
-                .angvel(Vector::new(0.0, 0.0, init.omega))
-                .can_sleep(false),
-        );
-        // With the impact law the colliders have no restitution of their own: the law is
-        // the landing's restitution.
-        let restitution = match settings.impact {
-            ImpactMode::Law => 0.0,
-            ImpactMode::Solver => settings.restitution,
-        };
-        let collider = base
-            .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
-            .collision_groups(groups)
-            .density(0.0)
-            .friction(settings.friction)
-            .restitution(restitution)
-            .friction_combine_rule(CoefficientCombineRule::Max)
-            .restitution_combine_rule(CoefficientCombineRule::Max);
-        let body_collider = world.insert_collider(collider, Some(body));
-
-        let mut osc = None;
-        let mut osc_rest_x = 0.0;
-        let attach_rest_x;
-        if let Some(o) = &mech.oscillator {
-            let anchor_local = Vector::new(0.0, o.height, 0.0);
-            let anchor_world = origin + rot * anchor_local;
-            attach_rest_x = anchor_world.x;
-            match o.mode {
-                OscillatorMode::Riding => {
-                    let pos = anchor_world + rot * Vector::new(init.q, 0.0, 0.0);
-                    osc_rest_x = anchor_world.x;
-                    // Rapier needs a positive rotational inertia on a jointed body: a point
-                    // mass gets 1e-6 of the body's inertia about its edge.
-                    let i1 = o.inertia.max(1e-6 * mech.inertia_about_edge());
-                    let h = world.insert_body(
-                        RigidBodyBuilder::dynamic()
-                            .pose(Pose::from_parts(pos, rot))
-                            .locked_axes(
-                                LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
-                            )
-                            .gravity_scale(weight)
-                            .additional_mass_properties(MassProperties::new(
-                                Vector::ZERO,
-                                o.mass,
-                                Vector::new(i1, i1, i1),
-                            ))
-                            .linvel(
-                                Vector::new(base_v, 0.0, 0.0)
-                                    + rot * Vector::new(init.q_dot, 0.0, 0.0),
-                            )
-                            .can_sleep(false),
-                    );
-                    let joint = PrismaticJointBuilder::new(Vector::X)
-                        .local_anchor1(anchor_local)
-                        .local_anchor2(Vector::ZERO);
-                    world.insert_impulse_joint(body, h, joint);
-                    osc = Some(h);
-                }
-                OscillatorMode::Horizontal => {
-                    osc_rest_x = anchor_world.x;
-                    let h = world.insert_body(horizontal_mass(
-                        o,
-                        anchor_world.x + init.q,
-                        base_v + init.q_dot,
-                    ));
-                    osc = Some(h);
-                }
-            }
-        } else {
-            attach_rest_x = 0.0;
-        }
-        let slosh = mech.sloshing.map(|o| {
-            let anchor_world = origin + rot * Vector::new(0.0, o.height, 0.0);
-            Horizontal {
-                body: world.insert_body(horizontal_mass(&o, anchor_world.x, base_v)),
-                rest_x: anchor_world.x,
-                attach_rest_x: anchor_world.x,
-            }
-        });
+        let parts = build::insert_oscillator(&mut world, mech, body, init, &pose, weight);
+        let slosh = build::insert_sloshing(&mut world, mech, &pose);
+        let (osc, osc_rest_x, attach_rest_x) = (parts.osc, parts.rest_x, parts.attach_rest_x);
         let mut scene = Scene {
             world,
             mech: mech.clone(),
