@@ -649,7 +649,8 @@ impl System<'_> {
         let om = p.m_b * p.h_b * smp.bulging_abs_accel + p.mh_rf_sh * smp.ground_accel;
         let rm = p.m_rf_sh * p.d * self.g(ts) / 2.0;
         // OM > 0 (counter-clockwise) tips it onto the left edge: the right edge would lift.
-        (om.abs() > rm && rm > 0.0).then(|| (ts, if om > 0.0 { Edge::Right } else { Edge::Left }))
+        let lifts = if om > 0.0 { Edge::Right } else { Edge::Left };
+        (om.abs() > rm && rm > 0.0).then_some((ts, lifts))
     }
 
     /// An event of the phase at `s`: the onset (an edge lifts), a landing (`theta'+ = -e
