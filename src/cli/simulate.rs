@@ -431,8 +431,22 @@ fn human_summary(
 ) -> String {
     let mut s = String::new();
     let w = &mut s;
-    let m = &out.mechanism;
-    let _ = writeln!(w, "{} ({})", m.name, path.display());
+    let _ = writeln!(w, "{} ({})", out.mechanism.name, path.display());
+    write_engine(w, opts);
+    write_mechanism(w, model, ground, &out.mechanism);
+    write_events(w, opts, out);
+    let r = &out.report;
+    write_peaks(w, r);
+    let _ = writeln!(
+        w,
+        "\nmax filtered angular acceleration {:.4} rad/s^2; bulging: effective S = {:.3} (peak |x1'' + z''| / zmax) vs anchored S = {:.3}",
+        r.max_theta_ddot_filtered, r.effective_s, r.final_s
+    );
+    s
+}
+
+/// The engine and its settings, one line.
+fn write_engine(w: &mut String, opts: &RunOptions) {
     match opts.engine {
         Engine::Rapier => {
             let si = &opts.sim;
@@ -471,6 +485,15 @@ fn human_summary(
             );
         }
     }
+}
+
+/// The ground motion and the mechanism: body, oscillator, sloshing mass, pivot load.
+fn write_mechanism(
+    w: &mut String,
+    model: &Model,
+    ground: &GroundMotion,
+    m: &crate::mechanism::Mechanism,
+) {
     let _ = writeln!(w, "ground: {}", ground.describe());
     let _ = writeln!(
         w,
@@ -508,6 +531,11 @@ fn human_summary(
             let _ = writeln!(w, "pivot load: off");
         }
     }
+}
+
+/// What happened: the onset (or why there was none), the largest uplifts, the landings,
+/// hops, overturning, slip.
+fn write_events(w: &mut String, opts: &RunOptions, out: &Outcome) {
     let ev = &out.events;
     let r = &out.report;
     match ev.onset {
@@ -591,6 +619,10 @@ fn human_summary(
     if let Some(sl) = out.max_slip {
         let _ = writeln!(w, "largest slip of the base: {:.3} mm", sl * 1e3);
     }
+}
+
+/// The peaks of the filtered angular acceleration between landings, with the estimates.
+fn write_peaks(w: &mut String, r: &crate::report::Report) {
     if !r.peaks.is_empty() {
         let _ = writeln!(
             w,
@@ -622,12 +654,6 @@ fn human_summary(
             );
         }
     }
-    let _ = writeln!(
-        w,
-        "\nmax filtered angular acceleration {:.4} rad/s^2; bulging: effective S = {:.3} (peak |x1'' + z''| / zmax) vs anchored S = {:.3}",
-        r.max_theta_ddot_filtered, r.effective_s, r.final_s
-    );
-    s
 }
 
 /// The per-step series of a run, one column each: (short name, CSV header with its unit,
