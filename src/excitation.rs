@@ -24,7 +24,7 @@ pub const G_STANDARD: f64 = 9.80665;
 /// One component of a ground motion: an acceleration history.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Motion {
-    /// `amplitude sin(2 pi (t - start) / period)` for `start <= t < start + duration`.
+    /// `amplitude sin(2 pi (t - start) / period + phase)` for `start <= t < start + duration`.
     Harmonic {
         /// Amplitude `A`, m/s^2.
         amplitude: f64,
@@ -36,6 +36,9 @@ pub enum Motion {
         duration: f64,
         /// Gravity ramp-in time before which gravity grows linearly from 0, s (0 = none).
         gravity_ramp: f64,
+        /// Phase at the start, rad (0 for the excitation's own sine; a second horizontal
+        /// component's `--phase-y`).
+        phase: f64,
     },
     /// A constant acceleration `amplitude` for `start <= t < start + duration`.
     Pulse {
@@ -102,7 +105,16 @@ impl Motion {
             start,
             duration,
             gravity_ramp: 0.0,
+            phase: 0.0,
         }
+    }
+
+    /// The same sine shifted in phase by `phase` (rad); other motions as they are.
+    pub fn with_phase(mut self, phase_shift: f64) -> Self {
+        if let Motion::Harmonic { phase, .. } = &mut self {
+            *phase += phase_shift;
+        }
+        self
     }
 
     /// The paper's FE protocol (Section 5): gravity ramped in over 1 s, then 4 s of a 0.4 s
@@ -114,6 +126,7 @@ impl Motion {
             start: 1.0,
             duration: 4.0,
             gravity_ramp: 1.0,
+            phase: 0.0,
         }
     }
 
@@ -135,10 +148,11 @@ impl Motion {
                 period,
                 start,
                 duration,
+                phase,
                 ..
             } => {
                 if t >= *start && t < start + duration {
-                    amplitude * (2.0 * PI * (t - start) / period).sin()
+                    amplitude * (2.0 * PI * (t - start) / period + phase).sin()
                 } else {
                     0.0
                 }
@@ -173,11 +187,12 @@ impl Motion {
                 period,
                 start,
                 duration,
+                phase,
                 ..
             } => {
                 let w = 2.0 * PI / period;
                 let tau = (t - start).clamp(0.0, *duration);
-                amplitude / w * (1.0 - (w * tau).cos())
+                amplitude / w * (phase.cos() - (w * tau + phase).cos())
             }
             Motion::Pulse {
                 amplitude,
@@ -264,14 +279,20 @@ impl Motion {
                 start,
                 duration,
                 gravity_ramp,
+                phase,
             } => {
                 let ramp = if *gravity_ramp > 0.0 {
                     format!(", gravity ramped in over {gravity_ramp} s")
                 } else {
                     String::new()
                 };
+                let phase = if *phase != 0.0 {
+                    format!(", phase {} deg", phase.to_degrees())
+                } else {
+                    String::new()
+                };
                 format!(
-                    "harmonic {amplitude} m/s^2, period {period} s, from {start} s for {duration} s{ramp}"
+                    "harmonic {amplitude} m/s^2, period {period} s, from {start} s for {duration} s{phase}{ramp}"
                 )
             }
             Motion::Pulse {
@@ -299,10 +320,21 @@ impl Motion {
 /// and down. A body on the ground cannot tell the two apart; only a body in the air could
 /// (its height above a moving foundation), and the direct integration and Rapier measure
 /// heights from the foundation as it is.
+///
+/// Two horizontal components: the first (`horizontal`, a record's first component) points at
+/// [`GroundMotion::azimuth`] from the excitation axis, the second (`horizontal_y`) 90 degrees
+/// further on (counter-clockwise seen from above); the engines of the plane take their
+/// component along the excitation axis, `a_1 cos(azimuth) - a_2 sin(azimuth)`
+/// ([`GroundMotion::accel`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct GroundMotion {
-    /// Horizontal ground acceleration `z_H''` along the excitation axis.
+    /// The first horizontal ground acceleration `z_H''` (along the excitation axis at
+    /// azimuth 0).
     pub horizontal: Motion,
+    /// The second horizontal component, perpendicular to the first; `None`: none.
+    pub horizontal_y: Option<Motion>,
+    /// Direction of the first horizontal component from the excitation axis, rad.
+    pub azimuth: f64,
     /// Vertical ground acceleration `z_V''`, positive upward; `None`: none.
     pub vertical: Option<Motion>,
 }
@@ -311,6 +343,8 @@ impl From<Motion> for GroundMotion {
     fn from(horizontal: Motion) -> Self {
         GroundMotion {
             horizontal,
+            horizontal_y: None,
+            azimuth: 0.0,
             vertical: None,
         }
     }
@@ -341,6 +375,78 @@ impl GroundMotion {
             duration,
         }
         .into()
+    }
+
+    /// The same motion with `second` as its second horizontal component (perpendicular to the
+    /// first, at the same time origin): a sine beside a sine (same period, start and
+    /// duration; its own amplitude and phase) or a record beside a record.
+    pub fn with_horizontal_y(mut self, second: Motion) -> Result<Self, crate::error::ArgError> {
+        let flag =
+            |m: &str| crate::error::ArgError::new("--amplitude-y / --record-y", m.to_string());
+        match (&self.horizontal, &second) {
+            (
+                Motion::Harmonic {
+                    period,
+                    start,
+                    duration,
+                    ..
+                },
+                Motion::Harmonic {
+                    period: p2,
+                    start: s2,
+                    duration: d2,
+                    amplitude,
+                    phase,
+                    ..
+                },
+            ) => {
+                if (period, start, duration) != (p2, s2, d2) {
+                    return Err(flag("a second sine takes the first one's period, start and duration"));
+                }
+                if !(amplitude.is_finite() && phase.is_finite()) {
+                    return Err(flag("the second sine's amplitude and phase must be finite"));
+                }
+            }
+            (Motion::Record(_), Motion::Record(_)) => {}
+            _ => {
+                return Err(flag(
+                    "a second horizontal component is a sine beside a sine (--amplitude-y) or a record beside a record (--record-y)",
+                ))
+            }
+        }
+        self.horizontal_y = Some(second);
+        Ok(self)
+    }
+
+    /// The same motion turned so that its first horizontal component points at `azimuth`
+    /// (rad) from the excitation axis.
+    pub fn with_azimuth(mut self, azimuth: f64) -> Result<Self, crate::error::ArgError> {
+        if !azimuth.is_finite() {
+            return Err(crate::error::ArgError::new(
+                "--azimuth",
+                format!("must be a finite angle, got {azimuth}"),
+            ));
+        }
+        self.azimuth = azimuth;
+        Ok(self)
+    }
+
+    /// Whether the excitation axis sees the first horizontal component as it is (no second
+    /// one, azimuth 0): then it is [`GroundMotion::horizontal`] itself.
+    pub fn is_uniaxial(&self) -> bool {
+        self.horizontal_y.is_none() && self.azimuth == 0.0
+    }
+
+    /// The component along the excitation axis of a quantity `f` of each horizontal
+    /// component (accelerations, velocities: linear in them).
+    fn along_axis(&self, f: impl Fn(&Motion) -> f64) -> f64 {
+        let a1 = f(&self.horizontal);
+        if self.is_uniaxial() {
+            return a1;
+        }
+        let a2 = self.horizontal_y.as_ref().map_or(0.0, f);
+        let (s, c) = self.azimuth.sin_cos();
+        a1 * c - a2 * s
     }
 
     /// The same horizontal motion with `vertical` as its vertical component.
@@ -395,13 +501,15 @@ impl GroundMotion {
     pub fn scaled(&self, k: f64) -> GroundMotion {
         GroundMotion {
             horizontal: self.horizontal.scaled(k),
+            horizontal_y: self.horizontal_y.as_ref().map(|m| m.scaled(k)),
+            azimuth: self.azimuth,
             vertical: self.vertical.as_ref().map(|v| v.scaled(k)),
         }
     }
 
-    /// Horizontal ground acceleration at `t`, m/s^2.
+    /// Horizontal ground acceleration along the excitation axis at `t`, m/s^2.
     pub fn accel(&self, t: f64) -> f64 {
-        self.horizontal.accel(t)
+        self.along_axis(|m| m.accel(t))
     }
 
     /// Vertical ground acceleration at `t`, m/s^2 (positive upward).
@@ -409,9 +517,10 @@ impl GroundMotion {
         self.vertical.as_ref().map_or(0.0, |v| v.accel(t))
     }
 
-    /// Horizontal ground velocity at `t` (from rest at `t = 0`), m/s.
+    /// Horizontal ground velocity along the excitation axis at `t` (from rest at `t = 0`),
+    /// m/s.
     pub fn velocity(&self, t: f64) -> f64 {
-        self.horizontal.velocity(t)
+        self.along_axis(|m| m.velocity(t))
     }
 
     /// Gravity ramp at `t` in [0, 1] (the FE protocol's; 1 otherwise).
@@ -451,24 +560,64 @@ impl GroundMotion {
     /// The time after which the ground is at rest, s.
     pub fn end_time(&self) -> f64 {
         let v = self.vertical.as_ref().map_or(0.0, Motion::end_time);
-        self.horizontal.end_time().max(v)
+        let y = self.horizontal_y.as_ref().map_or(0.0, Motion::end_time);
+        self.horizontal.end_time().max(v).max(y)
     }
 
     /// Times where an acceleration or the gravity ramp has a kink or a jump (the direct
     /// integrator stops its steps there).
     pub fn breakpoints(&self) -> Vec<f64> {
         let mut v = self.horizontal.breakpoints();
-        if let Some(z) = &self.vertical {
-            v.extend(z.breakpoints());
+        let others = [&self.horizontal_y, &self.vertical];
+        if others.iter().any(|m| m.is_some()) {
+            for m in others.into_iter().flatten() {
+                v.extend(m.breakpoints());
+            }
             v.sort_by(f64::total_cmp);
             v.dedup();
         }
         v
     }
 
-    /// Peak absolute horizontal ground acceleration, m/s^2.
+    /// Peak absolute horizontal ground acceleration along the excitation axis, m/s^2: of two
+    /// sines, the amplitude of their sum; of two records (linear between samples), the
+    /// largest value at a sample time of either.
     pub fn peak(&self) -> f64 {
-        self.horizontal.peak()
+        if self.is_uniaxial() {
+            return self.horizontal.peak();
+        }
+        let (s, c) = self.azimuth.sin_cos();
+        match (&self.horizontal, &self.horizontal_y) {
+            (
+                Motion::Harmonic {
+                    amplitude: a1,
+                    phase: p1,
+                    ..
+                },
+                Some(Motion::Harmonic {
+                    amplitude: a2,
+                    phase: p2,
+                    ..
+                }),
+            ) => {
+                // P sin(x + p1) + Q sin(x + p2) = R sin(x + d), R^2 = P^2 + Q^2 + 2 P Q cos(p1 - p2).
+                let (p, q) = (a1 * c, -a2 * s);
+                (p * p + q * q + 2.0 * p * q * (p1 - p2).cos())
+                    .max(0.0)
+                    .sqrt()
+            }
+            (_, None) => self.horizontal.peak() * c.abs(),
+            _ => self
+                .breakpoints()
+                .into_iter()
+                .map(|t| self.accel(t).abs())
+                .fold(0.0, f64::max),
+        }
+    }
+
+    /// Peak absolute acceleration of the second horizontal component, m/s^2 (0 without one).
+    pub fn peak_y(&self) -> f64 {
+        self.horizontal_y.as_ref().map_or(0.0, Motion::peak)
     }
 
     /// Peak absolute vertical ground acceleration, m/s^2 (0 without one).
@@ -478,9 +627,20 @@ impl GroundMotion {
 
     /// A one-line description for reports.
     pub fn describe(&self) -> String {
+        let mut d = self.horizontal.describe();
+        if let Some(y) = &self.horizontal_y {
+            d = format!("{d}; second horizontal {}", y.describe());
+        }
+        if self.azimuth != 0.0 {
+            d = format!(
+                "{d}; the first at {:.2} deg from the excitation axis (peak along it {:.4} m/s^2)",
+                self.azimuth.to_degrees(),
+                self.peak()
+            );
+        }
         match &self.vertical {
-            None => self.horizontal.describe(),
-            Some(v) => format!("{}; vertical {}", self.horizontal.describe(), v.describe()),
+            None => d,
+            Some(v) => format!("{d}; vertical {}", v.describe()),
         }
     }
 }

@@ -251,6 +251,21 @@ fn check_motion(out: &mut Vec<OutOfRange>, motion: &Motion, flag: &str, peak: Ra
 pub fn check_ground(ground: &GroundMotion) -> Vec<OutOfRange> {
     let mut out = Vec::new();
     check_motion(&mut out, &ground.horizontal, "", GROUND_ACCELERATION);
+    match &ground.horizontal_y {
+        Some(Motion::Harmonic { amplitude, .. } | Motion::Pulse { amplitude, .. }) => check(
+            &mut out,
+            "--amplitude-y",
+            amplitude.abs(),
+            GROUND_ACCELERATION,
+        ),
+        Some(Motion::Record(r)) => check(
+            &mut out,
+            "second horizontal record PGA (after --scale)",
+            r.pga(),
+            GROUND_ACCELERATION,
+        ),
+        None => {}
+    }
     if let Some(v) = &ground.vertical {
         check_motion(&mut out, v, "vertical-", VERTICAL_ACCELERATION);
     }

@@ -122,14 +122,18 @@ pub fn s_history(ground: &GroundMotion, period: f64, damping: f64, t: &[f64]) ->
     if t.is_empty() || zmax == 0.0 {
         return vec![0.0; t.len()];
     }
-    let abs: Vec<f64> = match &ground.horizontal {
-        Motion::Harmonic {
+    // The closed form of a sine along the excitation axis; any other motion (a record, a
+    // second horizontal component, a turned one) sampled.
+    let sine = Some(&ground.horizontal).filter(|_| ground.is_uniaxial());
+    let abs: Vec<f64> = match sine {
+        Some(Motion::Harmonic {
             amplitude,
             period: td,
             start,
             duration,
+            phase,
             ..
-        } => {
+        }) if *phase == 0.0 => {
             let sdof = Sdof::new(period, damping, *td).ok();
             t.iter()
                 .map(|&ti| {

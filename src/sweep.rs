@@ -37,6 +37,10 @@ pub enum Param {
     /// Vertical ground acceleration amplitude, m/s^2: a sine in phase with the horizontal one
     /// ([`GroundMotion::with_vertical_sine`]; beside a record, of period 0.4 s).
     VerticalAmplitude,
+    /// Direction of the first horizontal component from the excitation axis, degrees
+    /// ([`GroundMotion::with_azimuth`]; with a record pair, the plane's engines take
+    /// `a_1 cos - a_2 sin` of it).
+    Azimuth,
 }
 
 impl Param {
@@ -51,11 +55,12 @@ impl Param {
             "scale" => Param::Scale,
             "record" => Param::Record,
             "vertical_amplitude" => Param::VerticalAmplitude,
+            "azimuth" => Param::Azimuth,
             other => {
                 return Err(ArgError::new(
                     "--grid",
                     format!(
-                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale, record, vertical_amplitude)"
+                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale, record, vertical_amplitude, azimuth)"
                     ),
                 ))
             }
@@ -72,6 +77,7 @@ impl Param {
             Param::Scale => "scale",
             Param::Record => "record",
             Param::VerticalAmplitude => "vertical_amplitude_mps2",
+            Param::Azimuth => "azimuth_deg",
         }
     }
 }
@@ -103,6 +109,9 @@ pub enum MotionTemplate {
     },
     /// A record scaled by the case's scale (default 1).
     Record(crate::excitation::Record),
+    /// A record's two horizontal components (the first, then the second, perpendicular to
+    /// it), both scaled by the case's scale (default 1).
+    RecordPair(crate::excitation::Record, crate::excitation::Record),
     /// A suite of records, each with its name (the CSV cell), chosen by the case's
     /// [`Param::Record`] index and scaled by its scale (default 1).
     Records(Vec<(String, crate::excitation::Record)>),
@@ -369,7 +378,9 @@ fn indexed_rows<'a>(
 fn vertical_period(template: &MotionTemplate) -> Option<f64> {
     match template {
         MotionTemplate::Harmonic { .. } | MotionTemplate::Fe => None,
-        MotionTemplate::Record(_) | MotionTemplate::Records(_) => Some(0.4),
+        MotionTemplate::Record(_) | MotionTemplate::RecordPair(..) | MotionTemplate::Records(_) => {
+            Some(0.4)
+        }
     }
 }
 
@@ -456,6 +467,20 @@ fn case_setup(
         MotionTemplate::Record(r) => {
             GroundMotion::record(r.clone().scaled(get(Param::Scale).unwrap_or(1.0)))
         }
+        MotionTemplate::RecordPair(first, second) => {
+            let k = get(Param::Scale).unwrap_or(1.0);
+            match GroundMotion::record(first.clone().scaled(k))
+                .with_horizontal_y(crate::excitation::Motion::Record(second.clone().scaled(k)))
+            {
+                Ok(g) => g,
+                Err(e) => {
+                    return (
+                        row_start(template, axes, &values, index),
+                        Err(e.to_string()),
+                    )
+                }
+            }
+        }
         MotionTemplate::Records(list) => {
             let k = get(Param::Record).unwrap_or(0.0) as usize;
             match list.get(k) {
@@ -466,21 +491,33 @@ fn case_setup(
             }
         }
     };
-    let mut row = index.to_string();
-    for (a, v) in axes.iter().zip(&values) {
-        let _ = write!(row, ",{}", cell(template, a.param, *v));
-    }
-    let ground = match get(Param::VerticalAmplitude) {
+    let row = row_start(template, axes, &values, index);
+    let ground = match get(Param::Azimuth) {
+        None => Ok(ground),
+        Some(deg) => ground
+            .with_azimuth(deg.to_radians())
+            .map_err(|e| e.to_string()),
+    };
+    let ground = ground.and_then(|ground| match get(Param::VerticalAmplitude) {
         None => Ok(ground),
         Some(av) => ground
             .with_vertical_sine(av, vertical_period(template))
             .map_err(|e| e.to_string()),
-    };
+    });
     let setup = ground.map(|ground| {
         opts.end = ground.end_time();
         (ground, opts)
     });
     (row, setup)
+}
+
+/// The first cells of case `index`'s row: its index and its values on the axes.
+fn row_start(template: &MotionTemplate, axes: &[Axis], values: &[f64], index: usize) -> String {
+    let mut row = index.to_string();
+    for (a, v) in axes.iter().zip(values) {
+        let _ = write!(row, ",{}", cell(template, a.param, *v));
+    }
+    row
 }
 
 /// A case's row: its first cells, then its outcome's columns (or its error, quoted).

@@ -381,6 +381,38 @@ fn simulate_input_errors() {
             ],
             "missing-vertical.AT2: cannot read",
         ),
+        (
+            vec![
+                "simulate",
+                "models/lng-51m.toml",
+                "--record-y",
+                "models/records/elcentro-1940-270.AT2",
+            ],
+            "give the first with --record",
+        ),
+        (
+            vec![
+                "simulate",
+                "models/lng-51m.toml",
+                "--record",
+                "models/records/elcentro-1940-180.AT2",
+                "--amplitude-y",
+                "1",
+            ],
+            "beside a record, give --record-y",
+        ),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--phase-y", "90"],
+            "--phase-y needs --amplitude-y",
+        ),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--azimuth", "nan"],
+            "--azimuth",
+        ),
+        (
+            vec!["simulate", "models/lng-51m.toml", "--amplitude-y", "80"],
+            "--amplitude-y",
+        ),
     ] {
         let out = tankrock(&args);
         assert_eq!(

@@ -116,6 +116,24 @@ pub struct MotionArgs {
     /// upward, scaled by --scale like the horizontal record.
     #[arg(long, value_name = "FILE")]
     pub record_vertical: Option<PathBuf>,
+    /// A second horizontal sine, perpendicular to the first: its amplitude, m/s^2 (same
+    /// period, start and duration; with --protocol fe, the FE sine's). The engines of the
+    /// plane take the component along the excitation axis (see --azimuth).
+    #[arg(long, value_name = "M/S^2", allow_negative_numbers = true)]
+    pub amplitude_y: Option<f64>,
+    /// Phase of the second horizontal sine against the first, degrees (90 with equal
+    /// amplitudes: circular shaking).
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub phase_y: Option<f64>,
+    /// A second horizontal record, perpendicular to the first (e.g. a record's other
+    /// component), scaled by --scale like the first.
+    #[arg(long, value_name = "FILE")]
+    pub record_y: Option<PathBuf>,
+    /// Direction of the first horizontal component from the excitation axis, degrees (the
+    /// second is 90 degrees further on): the plane's engines take `a_1 cos(azimuth) - a_2
+    /// sin(azimuth)`. Default 0.
+    #[arg(long, value_name = "DEG", allow_negative_numbers = true)]
+    pub azimuth: Option<f64>,
 }
 
 /// Ground-motion protocols.
@@ -377,8 +395,48 @@ pub fn ground_motion(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
 }
 
 fn ground_motion_unchecked(m: &MotionArgs, model: &Model) -> Result<GroundMotion> {
-    let horizontal = horizontal_motion(m, model)?;
-    add_vertical(m, horizontal)
+    let horizontal = add_horizontal_y(m, horizontal_motion(m, model)?)?;
+    let turned = match m.azimuth {
+        Some(deg) => horizontal.with_azimuth(deg.to_radians())?,
+        None => horizontal,
+    };
+    add_vertical(m, turned)
+}
+
+/// The second horizontal component of `--amplitude-y`/`--phase-y` or `--record-y`, added to
+/// `first`.
+fn add_horizontal_y(m: &MotionArgs, first: GroundMotion) -> Result<GroundMotion> {
+    if let Some(path) = &m.record_y {
+        if m.amplitude_y.is_some() || m.phase_y.is_some() {
+            bail!("--record-y cannot be combined with --amplitude-y or --phase-y");
+        }
+        if first.horizontal_record().is_none() {
+            bail!("--record-y is the second component of a record: give the first with --record");
+        }
+        let rec = read_record(path, m.record_unit, m.scale)?;
+        return Ok(first.with_horizontal_y(excitation::Motion::Record(rec))?);
+    }
+    let Some(ay) = m.amplitude_y else {
+        if m.phase_y.is_some() {
+            bail!("--phase-y needs --amplitude-y (the second horizontal sine's amplitude, m/s^2)");
+        }
+        return Ok(first);
+    };
+    let phase = m.phase_y.unwrap_or(0.0);
+    if !(ay.is_finite() && phase.is_finite()) {
+        bail!("--amplitude-y and --phase-y must be finite numbers, got {ay} and {phase}");
+    }
+    let second = match &first.horizontal {
+        excitation::Motion::Harmonic {
+            period,
+            start,
+            duration,
+            ..
+        } => excitation::Motion::harmonic(ay, *period, *start, *duration)
+            .with_phase(phase.to_radians()),
+        _ => bail!("--amplitude-y is a second sine beside a sine (--amplitude or --protocol fe); beside a record, give --record-y"),
+    };
+    Ok(first.with_horizontal_y(second)?)
 }
 
 /// The vertical component of `--vertical-amplitude`/`--vertical-period` or

@@ -27,9 +27,11 @@ pub struct Args {
     /// Model file, e.g. models/lng-51m.toml.
     pub model: PathBuf,
     /// An axis: name=values with values start:end[:step] or a,b,c. Names: amplitude
-    /// (m/s^2), period (s), restitution, uplift_width, friction, scale, and record=DIR
-    /// (every .AT2 and .csv file in DIR, sorted by name) or record=FILE,FILE,... (one row
-    /// per record, named by its file name). Repeatable; the last axis varies fastest.
+    /// (m/s^2), period (s), restitution, uplift_width, friction, scale, vertical_amplitude
+    /// (m/s^2), azimuth (degrees: the first horizontal component's direction from the
+    /// excitation axis), and record=DIR (every .AT2 and .csv file in DIR, sorted by name) or
+    /// record=FILE,FILE,... (one row per record, named by its file name). Repeatable; the
+    /// last axis varies fastest.
     #[arg(long, value_name = "NAME=VALUES", required = true)]
     pub grid: Vec<String>,
     /// Ground motion: a sine (with --period/--duration) instead of the FE protocol.
@@ -44,6 +46,10 @@ pub struct Args {
     /// A record instead (its scale can be swept with scale=...).
     #[arg(long, value_name = "FILE")]
     pub record: Option<PathBuf>,
+    /// The record's second horizontal component, perpendicular to the first (scaled with
+    /// it); sweep the direction with azimuth=... (degrees).
+    #[arg(long, value_name = "FILE", requires = "record")]
+    pub record_y: Option<PathBuf>,
     #[command(flatten)]
     pub engine: EngineArgs,
     /// Worker threads.
@@ -187,7 +193,13 @@ pub fn run(args: Args) -> Result<u8> {
     }
     let template = match &args.record {
         _ if !suite.is_empty() => MotionTemplate::Records(suite),
-        Some(p) => MotionTemplate::Record(read_record(p, CsvUnit::Mps2, 1.0)?),
+        Some(p) => match &args.record_y {
+            Some(q) => MotionTemplate::RecordPair(
+                read_record(p, CsvUnit::Mps2, 1.0)?,
+                read_record(q, CsvUnit::Mps2, 1.0)?,
+            ),
+            None => MotionTemplate::Record(read_record(p, CsvUnit::Mps2, 1.0)?),
+        },
         None if args.harmonic => MotionTemplate::Harmonic {
             amplitude: 1.0,
             period: args.period,
