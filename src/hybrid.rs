@@ -45,6 +45,31 @@ pub struct HybridSettings {
     pub stall_advance: f64,
 }
 
+impl HybridSettings {
+    /// The settings of a run to `t_end` under `ground` (its breakpoints in `(0, t_end)`).
+    pub fn under(
+        ground: &crate::excitation::GroundMotion,
+        t_end: f64,
+        output_dt: f64,
+        tol: Tolerances,
+        max_steps: Option<usize>,
+        stall_advance: f64,
+    ) -> Self {
+        HybridSettings {
+            t_end,
+            output_dt,
+            tol,
+            max_steps,
+            breakpoints: ground
+                .breakpoints()
+                .into_iter()
+                .filter(|b| *b > 0.0 && *b < t_end)
+                .collect(),
+            stall_advance,
+        }
+    }
+}
+
 /// The run's state, as an event handler sees and changes it.
 #[derive(Debug, Clone, Copy)]
 pub struct HybridState<P, const K: usize> {

@@ -566,18 +566,14 @@ pub fn simulate(
     let dt_out = settings.output_dt;
     let mut series = Series::with_capacity((t_end / dt_out).round() as usize + 1);
     let mut impulses: Vec<(f64, f64)> = Vec::new();
-    let run = HybridSettings {
+    let run = HybridSettings::under(
+        ground,
         t_end,
-        output_dt: dt_out,
-        tol: settings.tol,
-        max_steps: settings.max_steps,
-        breakpoints: ground
-            .breakpoints()
-            .into_iter()
-            .filter(|b| *b > 0.0 && *b < t_end)
-            .collect(),
-        stall_advance: STALL_ADVANCE,
-    };
+        dt_out,
+        settings.tol,
+        settings.max_steps,
+        STALL_ADVANCE,
+    );
     let mut failed = None;
     let reached = hybrid::run(
         &sys,

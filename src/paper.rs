@@ -605,18 +605,14 @@ pub fn simulate(
     let mut log = EventLog::new([true, true]).with_base_width(p.d);
     let mut impulses: Vec<(f64, f64)> = Vec::new();
     let mut onset_eq8: Option<(f64, Edge)> = None;
-    let run = HybridSettings {
+    let run = HybridSettings::under(
+        ground,
         t_end,
-        output_dt: dt_out,
-        tol: settings.tol,
-        max_steps: settings.max_steps,
-        breakpoints: ground
-            .breakpoints()
-            .into_iter()
-            .filter(|b| *b > 0.0 && *b < t_end)
-            .collect(),
-        stall_advance: 1e-12,
-    };
+        dt_out,
+        settings.tol,
+        settings.max_steps,
+        1e-12,
+    );
     let reached = hybrid::run(
         &sys,
         Phase::Anchored { until: 0.0 },
