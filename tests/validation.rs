@@ -80,6 +80,22 @@ fn housner_free_rocking_default_block() {
     assert_checks(&h.checks);
 }
 
+/// The same checks with a round base (`--geometry cylinder`): parry's cylinder touches the
+/// ground at the corners of a square inscribed in its cap, inside the rim, which missed
+/// Housner's ratio by 3.9 %; the contact hook moves each contact onto the rim line of its
+/// side. The cuboid's tolerances hold (measured: 0.000 % first impact, 0.001 % worst ratio).
+#[test]
+fn housner_free_rocking_on_a_round_base() {
+    let b = block(1.0, 4.0);
+    let settings = SimSettings {
+        geometry: tankrock::sim::ContactGeometry::Cylinder,
+        ..SimSettings::default()
+    };
+    let h = validate::housner(&b, 0.5, 5, &settings).unwrap();
+    assert_eq!(h.measured.len(), 5, "five impacts measured");
+    assert_checks(&h.checks);
+}
+
 /// The same checks for a stockier block 1.5 x 4.5 m released at 0.4 alpha (r = 0.85): impact
 /// time, settled ratios, slip and no bounce at the same tolerances as the default block. (With
 /// Rapier's own solver resolving the landings this block bounced twice; the impact law's

@@ -103,10 +103,19 @@ pub(super) struct Lifted {
     pub body: RigidBodyHandle,
     /// Which edges' contacts to drop (left, right).
     pub lifted: [bool; 2],
+    /// A round base of this radius (m): its solver contacts are put on the rim points of
+    /// the excitation plane, `(+-radius, 0, 0)` in the body frame (see [`LiftedEdges`]).
+    pub rim: Option<f64>,
 }
 
-/// The contact-modification hook: drops the solver contacts of the rim points that are off
-/// the ground and not yet landed by the stage, for every case of the world.
+/// The contact-modification hook, for every case of the world: drops the solver contacts of
+/// the rim points that are off the ground and not yet landed by the stage; on a round base
+/// ([`super::ContactGeometry::Cylinder`]) moves each solver contact to the rim point of its
+/// side. parry approximates a cylinder's flat cap by an inscribed square whose corners
+/// follow the contact, so its contact points sit inside the rim (up to `R / sqrt 2` from
+/// the axis); the rim of a round base rocking in the plane touches the ground at its two
+/// extreme points only, which is where the contact goes (with its distance to the ground
+/// there, each point keeping its own warm start).
 pub(super) struct LiftedEdges<'a> {
     /// The cases of the world.
     pub cases: &'a [Lifted],
@@ -121,12 +130,13 @@ impl PhysicsHooks for LiftedEdges<'_> {
         else {
             return;
         };
-        if !case.lifted.iter().any(|&l| l) {
+        if !case.lifted.iter().any(|&l| l) && case.rim.is_none() {
             return;
         }
         let body_first = context.collider1 == case.body_collider;
         let pose = *context.bodies[case.body].position();
         let lifted = case.lifted;
+        let rim = case.rim;
         if let Some(m) = context.rigid_mut() {
             // Inside the hook the anchors are world-space points.
             m.solver_contacts.retain(|c| {
@@ -135,6 +145,28 @@ impl PhysicsHooks for LiftedEdges<'_> {
                 let edge = usize::from(local.x >= 0.0);
                 !lifted[edge]
             });
+            if let Some(r) = rim {
+                for c in m.solver_contacts.iter_mut() {
+                    let (on_body, on_ground) = if body_first {
+                        (c.anchor1, c.anchor2)
+                    } else {
+                        (c.anchor2, c.anchor1)
+                    };
+                    let local = pose.inverse_transform_point(on_body);
+                    let x = if local.x >= 0.0 { r } else { -r };
+                    let p = pose.transform_point(Vector::new(x, 0.0, 0.0));
+                    let top = on_ground.y;
+                    let g = Vector::new(p.x, top, p.z);
+                    if body_first {
+                        c.anchor1 = p;
+                        c.anchor2 = g;
+                    } else {
+                        c.anchor1 = g;
+                        c.anchor2 = p;
+                    }
+                    c.dist = p.y - top;
+                }
+            }
         }
     }
 }

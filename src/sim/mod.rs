@@ -450,6 +450,8 @@ impl Scene {
             body_collider: self.body_collider,
             body: self.body,
             lifted: plan.lifted,
+            rim: (self.settings.geometry == ContactGeometry::Cylinder)
+                .then_some(self.mech.half_width),
         }
     }
 

@@ -9,8 +9,10 @@ pub enum ContactGeometry {
     /// A box: its bottom face has four corners at `x = +-b`, `z = +-depth/2`. The edges in the
     /// excitation plane are exact lines of contact.
     Cuboid,
-    /// parry's cylinder primitive (its flat cap is approximated by an inscribed square whose
-    /// azimuth follows the contact: see `shared/design/rapier-notes.md`).
+    /// parry's cylinder primitive, its contacts moved by the contact hook onto the rim points
+    /// of the excitation plane, `(+-R, 0, 0)` (parry approximates the flat cap by an inscribed
+    /// square whose azimuth follows the contact: `shared/design/rapier-notes.md`). Meets the
+    /// law on the blocks as the cuboid does; see `tests/README.md` for the tank.
     Cylinder,
     /// A convex hull of an `n`-gon prism with vertices at azimuth 0 and 180 degrees, i.e. on the
     /// two rim points of the excitation plane.
