@@ -19,7 +19,12 @@
 //!   explicit force pair `F = k x_1 + c x_1'` recomputed every step (Rapier's implicit motor
 //!   spring damps a 2.5 Hz oscillator numerically by more than the 1 % it should have).
 //! - The ground motion (ground frame): the pseudo-force `-m z''(t)` on every excited
-//!   part, applied at its centre of gravity; gravity is ramped for the FE protocol.
+//!   part, applied at its centre of gravity; gravity is ramped for the FE protocol. The
+//!   world's gravity is `(0, -1, 0)` and each body's weight is its gravity scale, set every
+//!   step (`g` times the ramp, plus the vertical ground acceleration).
+//! - Several cases can share one world ([`run_batch`]): each case's bodies are in their own
+//!   collision group and touch only their own foundation; a case's run is the same, bit for
+//!   bit, as in a world of its own.
 //! - The pivot load (tank analogue option): a vertical force at the lower rim point (at the
 //!   edge the body tips towards when flat).
 //!
@@ -34,7 +39,8 @@
 //! the oscillator's absolute acceleration, the contact force (normal and Coulomb friction
 //! impulses of the solver's manifolds divided by the step) and each edge's normal force. An
 //! edge touches the ground when its contact points carried a normal impulse; these contact
-//! states, the impact stage's impacts and overturning go to the shared [`EventLog`].
+//! states, the impact stage's impacts and overturning go to the shared
+//! [`crate::events::EventLog`].
 
 mod contact;
 mod landing;
@@ -80,7 +86,7 @@ pub const STEPS_PER_SPRING_PERIOD: f64 = 20.0;
 
 /// The Rapier scene of one mechanism under one ground motion.
 pub struct Scene {
-    /// The world this scene's bodies live in: its own, or, in a [`Batch`], the shared one
+    /// The world this scene's bodies live in: its own, or, in a batch ([`run_batch`]), the shared one
     /// while the batch lends it to this case (an empty placeholder otherwise).
     world: Box<PhysicsWorld>,
     mech: Mechanism,
@@ -845,10 +851,10 @@ fn step_world(world: &mut PhysicsWorld, lifted: &[landing::Lifted], stages: &mut
     }
 }
 
-/// An empty world with the integration and contact settings of `settings` (those a
-/// [`Batch`]'s cases share). Gravity is `(0, -1, 0)`: each body's weight is its gravity scale,
-/// `g` (times the ramp, plus the vertical ground acceleration) set at every step, so that
-/// cases under different vertical motions can share a world.
+/// An empty world with the integration and contact settings of `settings` (those the cases
+/// of a batch, [`run_batch`], share). Gravity is `(0, -1, 0)`: each body's weight is its
+/// gravity scale, `g` (times the ramp, plus the vertical ground acceleration) set at every
+/// step, so that cases under different vertical motions can share a world.
 pub fn new_world(settings: &SimSettings) -> Box<PhysicsWorld> {
     let mut world = Box::new(PhysicsWorld::new());
     world.gravity = Vector::new(0.0, -1.0, 0.0);
@@ -887,7 +893,7 @@ fn collision_groups(slot: usize) -> Result<InteractionGroups, SimError> {
     Ok(InteractionGroups::new(bit, bit, InteractionTestMode::And))
 }
 
-/// Most cases one [`Batch`] world holds (one collision group each).
+/// Most cases one world of [`run_batch`] holds (one collision group each).
 pub const MAX_BATCH: usize = 32;
 
 fn check_settings(s: &SimSettings) -> Result<(), SimError> {
