@@ -114,6 +114,20 @@ def test_sweep_rows_are_the_cli_csv():
         assert row["onset_s"] == float(line.split(",")[header.index("onset_s")])
 
 
+def test_two_components_and_batches_pass_through():
+    """The second horizontal component and the azimuth reach the engines (a pair turned by
+    90 degrees is the 270 component mirrored); a sweep's rows do not depend on its batch."""
+    second = "models/records/elcentro-1940-270.AT2"
+    turned = tankrock.simulate(MODEL, record=RECORD, record_y=second, azimuth=90, scale=2, engine="ode",
+                               end=6, no_budget=True)
+    alone = tankrock.simulate(MODEL, record=second, scale=2, engine="ode", end=6, no_budget=True)
+    assert turned.summary["max_uplift_left"] == pytest.approx(alone.summary["max_uplift_right"], rel=1e-9)
+    assert turned.onset["t"] == pytest.approx(alone.onset["t"], abs=1e-9)
+    assert turned.onset["edge"] != alone.onset["edge"]
+    grid = {"amplitude": [0.9, 1.0, 1.1]}
+    assert tankrock.sweep(MODEL, grid, jobs=1, batch=3) == tankrock.sweep(MODEL, grid, jobs=1, batch=1)
+
+
 def test_errors_are_exceptions_with_the_cli_message():
     with pytest.raises(tankrock.TankrockError, match="missing-model.toml"):
         tankrock.simulate("missing-model.toml")
