@@ -225,29 +225,6 @@ struct System<'a> {
 }
 
 impl System<'_> {
-    /// Puts the state on the constraints of `phase` (the body is rigidly held or pivots).
-    fn project(&self, phase: Phase, y: &State) -> State {
-        let (pos, vel) = split(y);
-        match phase {
-            Phase::Free => *y,
-            Phase::Held { x, .. } => join(
-                &[x, 0.0, 0.0, pos[Q], pos[S]],
-                &[0.0, 0.0, 0.0, vel[Q], vel[S]],
-            ),
-            Phase::Pivot { edge, x } => {
-                let (p, v) = planar::pivot_state(
-                    self.m,
-                    edge,
-                    x,
-                    pos[THETA],
-                    vel[THETA],
-                    Oscillators::of(&pos, &vel),
-                );
-                join(&p, &v)
-            }
-        }
-    }
-
     fn loading(&self, t: f64, phase: Phase, pos: &Gen) -> Loading {
         let scale = self.ground.weight_scale(self.m.g, t);
         let load_at = match phase {
@@ -289,79 +266,6 @@ impl System<'_> {
             }
         }
         d
-    }
-
-    fn deriv(&self, phase: Phase, t: f64, y: &State) -> State {
-        let y = self.project(phase, y);
-        let d = self.dynamics(phase, t, &y);
-        std::array::from_fn(|i| if i < N { y[N + i] } else { d.acc[i - N] })
-    }
-
-    /// Event functions of `phase`: each positive until it fires (see the module docs).
-    fn events(&self, phase: Phase, t: f64, y: &State) -> [f64; 4] {
-        let y = self.project(phase, y);
-        let (pos, _) = split(&y);
-        let inf = f64::INFINITY;
-        // Friction margin: mu times the normal force less the shear (the contacts stick).
-        let grip = |d: &Dynamics| self.mu * d.reaction() - d.shear.abs();
-        match phase {
-            Phase::Held { until, .. } if t < until => [inf; 4],
-            Phase::Held { .. } => {
-                // Without the pivot load: it rests on the other edge.
-                let (p, v) = split(&y);
-                let load = Loading {
-                    pivot_load: 0.0,
-                    ..self.loading(t, phase, &p)
-                };
-                let d = planar::dynamics(self.m, Support3::Held, &load, &p, &v);
-                [
-                    d.normal_right,
-                    d.normal_left,
-                    inf,
-                    grip(&self.dynamics(phase, t, &y)),
-                ]
-            }
-            Phase::Pivot { edge, x } => {
-                let d = self.dynamics(phase, t, &y);
-                let side = match edge {
-                    Edge::Left => 1.0,
-                    Edge::Right => -1.0,
-                };
-                let cg = planar::weight_cg_x(self.m, &pos);
-                [side * pos[THETA], d.normal(edge), side * (cg - x), grip(&d)]
-            }
-            Phase::Free => [
-                planar::point(&pos, planar::rim(self.m, Edge::Left)).1,
-                planar::point(&pos, planar::rim(self.m, Edge::Right)).1,
-                inf,
-                inf,
-            ],
-        }
-    }
-
-    /// An event due at once: a flat body that must lift, a pivot that cannot carry, a body
-    /// past its overturning point, a landing point already at or below the ground and still
-    /// approaching it (a state just after an impact sits on the ground to rounding, moving
-    /// away: not due).
-    fn due(&self, phase: Phase, t: f64, y: &State) -> Option<usize> {
-        let now = self.events(phase, t, y);
-        let (pos, vel) = split(&self.project(phase, y));
-        (0..4).find(|&i| {
-            now[i] < 0.0
-                && match (phase, i) {
-                    (Phase::Pivot { edge, .. }, 0) => {
-                        let side = if edge == Edge::Left { 1.0 } else { -1.0 };
-                        side * vel[THETA] < -1e-15
-                    }
-                    (Phase::Free, k) => {
-                        // Approaching faster than rounding (a point that has just left the
-                        // ground sits on it with a velocity of 1e-19 m/s either way).
-                        let e = [Edge::Left, Edge::Right][k];
-                        planar::point_velocity(&pos, &vel, planar::rim(self.m, e)).1 < -1e-12
-                    }
-                    _ => true,
-                }
-        })
     }
 
     fn rim_heights(&self, pos: &Gen) -> [f64; 2] {
@@ -676,23 +580,103 @@ impl System<'_> {
 
 impl HybridSystem<{ 2 * N }, 4> for System<'_> {
     type Phase = Phase;
+    /// Puts the state on the constraints of `phase` (the body is rigidly held or pivots).
+    fn project(&self, phase: Phase, y: &State) -> State {
+        let (pos, vel) = split(y);
+        match phase {
+            Phase::Free => *y,
+            Phase::Held { x, .. } => join(
+                &[x, 0.0, 0.0, pos[Q], pos[S]],
+                &[0.0, 0.0, 0.0, vel[Q], vel[S]],
+            ),
+            Phase::Pivot { edge, x } => {
+                let (p, v) = planar::pivot_state(
+                    self.m,
+                    edge,
+                    x,
+                    pos[THETA],
+                    vel[THETA],
+                    Oscillators::of(&pos, &vel),
+                );
+                join(&p, &v)
+            }
+        }
+    }
     fn deriv(&self, phase: Phase, t: f64, y: &State) -> State {
-        System::deriv(self, phase, t, y)
+        let y = self.project(phase, y);
+        let d = self.dynamics(phase, t, &y);
+        std::array::from_fn(|i| if i < N { y[N + i] } else { d.acc[i - N] })
     }
+    /// Event functions of `phase`: each positive until it fires (see the module docs).
     fn events(&self, phase: Phase, t: f64, y: &State) -> [f64; 4] {
-        System::events(self, phase, t, y)
+        let y = self.project(phase, y);
+        let (pos, _) = split(&y);
+        let inf = f64::INFINITY;
+        // Friction margin: mu times the normal force less the shear (the contacts stick).
+        let grip = |d: &Dynamics| self.mu * d.reaction() - d.shear.abs();
+        match phase {
+            Phase::Held { until, .. } if t < until => [inf; 4],
+            Phase::Held { .. } => {
+                // Without the pivot load: it rests on the other edge.
+                let (p, v) = split(&y);
+                let load = Loading {
+                    pivot_load: 0.0,
+                    ..self.loading(t, phase, &p)
+                };
+                let d = planar::dynamics(self.m, Support3::Held, &load, &p, &v);
+                [
+                    d.normal_right,
+                    d.normal_left,
+                    inf,
+                    grip(&self.dynamics(phase, t, &y)),
+                ]
+            }
+            Phase::Pivot { edge, x } => {
+                let d = self.dynamics(phase, t, &y);
+                let side = match edge {
+                    Edge::Left => 1.0,
+                    Edge::Right => -1.0,
+                };
+                let cg = planar::weight_cg_x(self.m, &pos);
+                [side * pos[THETA], d.normal(edge), side * (cg - x), grip(&d)]
+            }
+            Phase::Free => [
+                planar::point(&pos, planar::rim(self.m, Edge::Left)).1,
+                planar::point(&pos, planar::rim(self.m, Edge::Right)).1,
+                inf,
+                inf,
+            ],
+        }
     }
+    /// An event due at once: a flat body that must lift, a pivot that cannot carry, a body
+    /// past its overturning point, a landing point already at or below the ground and still
+    /// approaching it (a state just after an impact sits on the ground to rounding, moving
+    /// away: not due).
     fn due(&self, phase: Phase, t: f64, y: &State) -> Option<usize> {
-        System::due(self, phase, t, y)
+        let now = self.events(phase, t, y);
+        let (pos, vel) = split(&self.project(phase, y));
+        (0..4).find(|&i| {
+            now[i] < 0.0
+                && match (phase, i) {
+                    (Phase::Pivot { edge, .. }, 0) => {
+                        let side = if edge == Edge::Left { 1.0 } else { -1.0 };
+                        side * vel[THETA] < -1e-15
+                    }
+                    (Phase::Free, k) => {
+                        // Approaching faster than rounding (a point that has just left the
+                        // ground sits on it with a velocity of 1e-19 m/s either way).
+                        let e = [Edge::Left, Edge::Right][k];
+                        planar::point_velocity(&pos, &vel, planar::rim(self.m, e)).1 < -1e-12
+                    }
+                    _ => true,
+                }
+        })
     }
     fn phase_end(&self, phase: Phase) -> Option<f64> {
         match phase {
             Phase::Held { until, .. } => Some(until),
             _ => None,
         }
-    }
-    fn project(&self, phase: Phase, y: &State) -> State {
-        System::project(self, phase, y)
     }
 }
 

@@ -526,27 +526,6 @@ impl System<'_> {
         self.pivot_accel(self.g(t), s * self.ground.accel(t), &ym).0
     }
 
-    fn deriv(&self, phase: Phase, t: f64, y: &State) -> State {
-        let (thdd, x1dd, xsdd) = self.accel(phase, t, y);
-        match phase {
-            Phase::Anchored { .. } => [0.0, 0.0, y[3], x1dd, y[5], xsdd],
-            Phase::Pivot(_) => [y[1], thdd, y[3], x1dd, y[5], xsdd],
-        }
-    }
-
-    /// Event functions, positive until they fire: anchored (lift on the left, on the right);
-    /// pivoting (landing, overturning).
-    fn events(&self, phase: Phase, t: f64, y: &State) -> [f64; 2] {
-        match phase {
-            Phase::Anchored { until } if t < until => [f64::INFINITY; 2],
-            Phase::Anchored { .. } => [-self.lift(Edge::Left, t, y), -self.lift(Edge::Right, t, y)],
-            Phase::Pivot(e) => {
-                let s = side(e);
-                [s * y[0], self.p.gravity_moment(self.g(t), s * y[0])]
-            }
-        }
-    }
-
     fn sample(&self, phase: Phase, t: f64, y: &State) -> Sample {
         let z = self.ground.accel(t);
         let (thdd, x1dd, xsdd) = self.accel(phase, t, y);
@@ -709,10 +688,23 @@ impl System<'_> {
 impl HybridSystem<6, 2> for System<'_> {
     type Phase = Phase;
     fn deriv(&self, phase: Phase, t: f64, y: &State) -> State {
-        System::deriv(self, phase, t, y)
+        let (thdd, x1dd, xsdd) = self.accel(phase, t, y);
+        match phase {
+            Phase::Anchored { .. } => [0.0, 0.0, y[3], x1dd, y[5], xsdd],
+            Phase::Pivot(_) => [y[1], thdd, y[3], x1dd, y[5], xsdd],
+        }
     }
+    /// Event functions, positive until they fire: anchored (lift on the left, on the right);
+    /// pivoting (landing, overturning).
     fn events(&self, phase: Phase, t: f64, y: &State) -> [f64; 2] {
-        System::events(self, phase, t, y)
+        match phase {
+            Phase::Anchored { until } if t < until => [f64::INFINITY; 2],
+            Phase::Anchored { .. } => [-self.lift(Edge::Left, t, y), -self.lift(Edge::Right, t, y)],
+            Phase::Pivot(e) => {
+                let s = side(e);
+                [s * y[0], self.p.gravity_moment(self.g(t), s * y[0])]
+            }
+        }
     }
     /// Anchored: an edge whose contact force is already negative; pivoting: the overturning
     /// event, or the lifted edge below the ground and approaching.
