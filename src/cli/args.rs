@@ -202,9 +202,8 @@ pub struct EngineArgs {
     /// the old edge (rebound).
     #[arg(long, value_enum, default_value_t = LandingArg::Newton)]
     pub landing: LandingArg,
-    /// Rapier time step, s (also the output interval of the direct integrator). Default 1e-4,
-    /// the longest step at which `validate all` and every test hold (tests/README.md,
-    /// "Longer steps").
+    /// Rapier time step, s (also the output interval of the direct integrator). Default 1e-4;
+    /// `validate all` and every test hold up to 1.25e-4 (tests/README.md, "Speed").
     #[arg(long, value_name = "S")]
     pub dt: Option<f64>,
     /// Rapier solver substeps. Default 1 (the explicit spring needs it).

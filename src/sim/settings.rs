@@ -53,9 +53,10 @@ pub enum Frame {
 /// accuracy comes from a short `dt` with `substeps = 1` rather than from substeps.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimSettings {
-    /// Time step, s. The default 1e-4 s is the longest at which `validate all` and every
-    /// test hold (at 2e-4 s the tank's e = 0.7 rebound train departs from the direct
-    /// integration: `tests/README.md`, "Longer steps").
+    /// Time step, s. The default 1e-4 s: `validate all` and every test hold there, and up to
+    /// 1.25e-4 s (`validate all` alone to 1.75e-4 s); at 1.8e-4 and 2e-4 s the tank's
+    /// e = 0.7 rebound train departs from the direct integration (`tests/README.md`,
+    /// "Speed" and "Longer steps").
     pub dt: f64,
     /// Solver substeps per step (`num_solver_iterations`).
     pub substeps: usize,
