@@ -459,9 +459,9 @@ fn validate_all_passes_and_prints_json() {
     }
 }
 
-/// The default step (1e-4 s) is the longest at which the suite holds; it holds at half of
-/// it too (the default of the first builds), so the results are converged in the step and
-/// not tuned to one value of it (tests/README.md, "Longer steps").
+/// The suite holds at the default step (1e-4 s) and up to 1.25e-4 s; it holds at half of
+/// the default too (the default of the first builds), so the results are converged in the
+/// step and not tuned to one value of it (tests/README.md, "Speed" and "Longer steps").
 #[test]
 fn validate_all_holds_at_half_the_default_step() {
     let out = tankrock(&["validate", "all", "--dt", "5e-5", "--json"]);
