@@ -333,8 +333,11 @@ pub struct GroundMotion {
     pub horizontal: Motion,
     /// The second horizontal component, perpendicular to the first; `None`: none.
     pub horizontal_y: Option<Motion>,
-    /// Direction of the first horizontal component from the excitation axis, rad.
-    pub azimuth: f64,
+    /// Direction of the first horizontal component from the excitation axis, rad
+    /// ([`GroundMotion::with_azimuth`]), with its sine and cosine (taken once: the engines
+    /// read the acceleration at every step and integrator stage).
+    azimuth: f64,
+    azimuth_sin_cos: (f64, f64),
     /// Vertical ground acceleration `z_V''`, positive upward; `None`: none.
     pub vertical: Option<Motion>,
 }
@@ -345,6 +348,7 @@ impl From<Motion> for GroundMotion {
             horizontal,
             horizontal_y: None,
             azimuth: 0.0,
+            azimuth_sin_cos: (0.0, 1.0),
             vertical: None,
         }
     }
@@ -428,7 +432,13 @@ impl GroundMotion {
             ));
         }
         self.azimuth = azimuth;
+        self.azimuth_sin_cos = azimuth.sin_cos();
         Ok(self)
+    }
+
+    /// Direction of the first horizontal component from the excitation axis, rad.
+    pub fn azimuth(&self) -> f64 {
+        self.azimuth
     }
 
     /// Whether the excitation axis sees the first horizontal component as it is (no second
@@ -445,7 +455,7 @@ impl GroundMotion {
             return a1;
         }
         let a2 = self.horizontal_y.as_ref().map_or(0.0, f);
-        let (s, c) = self.azimuth.sin_cos();
+        let (s, c) = self.azimuth_sin_cos;
         a1 * c - a2 * s
     }
 
@@ -503,6 +513,7 @@ impl GroundMotion {
             horizontal: self.horizontal.scaled(k),
             horizontal_y: self.horizontal_y.as_ref().map(|m| m.scaled(k)),
             azimuth: self.azimuth,
+            azimuth_sin_cos: self.azimuth_sin_cos,
             vertical: self.vertical.as_ref().map(|v| v.scaled(k)),
         }
     }
@@ -586,7 +597,7 @@ impl GroundMotion {
         if self.is_uniaxial() {
             return self.horizontal.peak();
         }
-        let (s, c) = self.azimuth.sin_cos();
+        let (s, c) = self.azimuth_sin_cos;
         match (&self.horizontal, &self.horizontal_y) {
             (
                 Motion::Harmonic {
