@@ -867,6 +867,29 @@ fn a_3d_run_from_the_command_line() {
     let events = v["rim"]["events"].as_array().unwrap();
     assert!(events.len() >= 2 && events.iter().all(|e| e["azimuth"].is_number()));
     assert_eq!(v["settings"]["space"], "3d");
+    // Uniaxial: the contact stays at the rim point in the excitation plane, so nothing of
+    // the run is the near-level contact model's rolling.
+    let near = v["rim"]["near_level_travel_deg"].as_f64().unwrap();
+    assert!(near < 10.0, "uniaxial near-level travel {near} deg");
+    let circular = tankrock(&[
+        "simulate",
+        "models/lng-51m.toml",
+        "--protocol",
+        "fe",
+        "--amplitude-y",
+        "1.0",
+        "--phase-y",
+        "90",
+        "--space",
+        "3d",
+        "--end",
+        "2.5",
+    ]);
+    let text = String::from_utf8_lossy(&circular.stdout);
+    assert!(
+        circular.status.success() && text.contains("3D: caution:"),
+        "circular shaking rolls the tank's contact near the level, and the summary must say the rolling is the contact model's:\n{text}"
+    );
     let header = std::fs::read_to_string(&csv).unwrap();
     let header = header.lines().next().unwrap();
     for col in [

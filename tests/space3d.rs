@@ -278,3 +278,52 @@ fn rapier_follows_the_integration_through_a_free_wobble() {
         w.azimuth_error.to_degrees()
     );
 }
+
+/// Rolling under two horizontal components, Rapier 3D against the 3D direct integration:
+/// the drum started on the free wobble's state and shaken in a circle turning with its
+/// precession (`tankrock::validate::space3d::circular_at_precession`), 3 s, the tilt between
+/// 0.015 and 0.13 rad. Tolerances: the 2 % for the largest rim uplift and 2 % of
+/// the tilt's swing for the lean (measured 0.22 % and 1.34 % at dt 1e-4 s), and Rapier's
+/// lean error first order in its step (halved by halving the step: 0.67 % at 5e-5 s,
+/// ratio within 1.5-2.5). A scene that dropped the rolling term, or a push applied along one
+/// axis only, is off by the swing; a modelling difference would not shrink with the step.
+#[test]
+fn rapier_follows_the_integration_through_circular_shaking_from_a_wobble() {
+    use tankrock::space3d::Body3;
+    use tankrock::validate::space3d::{circular_at_precession, wobble_agreement, wobble_start};
+    let model = common::load("housner-block.toml");
+    let body = Body3::of(&run::mechanism(&model, &RunOptions::default()).unwrap()).unwrap();
+    let ground = circular_at_precession(true).unwrap();
+    let at = |dt: f64| {
+        let s = tankrock::sim::SimSettings {
+            dt,
+            ..Default::default()
+        };
+        wobble_agreement(&body, wobble_start(&body), &ground, &s, 3.0).unwrap()
+    };
+    let (w, w_half) = (at(1e-4), at(5e-5));
+    let swing = w.tilt_range.1 - w.tilt_range.0;
+    assert!(
+        swing > 0.05,
+        "the wobble must nutate: tilt {:?}",
+        w.tilt_range
+    );
+    let (rapier, ode) = w.max_uplift_rim;
+    assert!(
+        (rapier / ode - 1.0).abs() < 2e-2,
+        "largest rim uplift: Rapier {rapier} m, integration {ode} m"
+    );
+    assert!(
+        w.lean_error < 2e-2 * swing,
+        "lean: Rapier {:e} rad from the integration, swing {swing} rad",
+        w.lean_error
+    );
+    let ratio = w.lean_error / w_half.lean_error;
+    assert!(
+        (1.5..=2.5).contains(&ratio),
+        "lean error {:e} rad at dt 1e-4 s, {:e} at 5e-5 s: ratio {ratio}, first order wants 2",
+        w.lean_error,
+        w_half.lean_error
+    );
+    assert_eq!(w.landings, (0, 0), "no landing from this wobble");
+}

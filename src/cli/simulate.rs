@@ -431,11 +431,17 @@ fn json_summary(
         "max_slip": out.max_slip,
         "sloshing": sloshing_peaks(out).map(|(d, f)| json!({"max_disp": d, "max_force": f})),
         "max_uplift_rim": out.rim.as_ref().map(|rim| rim.max_uplift_rim),
-        "rim": out.rim.as_ref().map(|rim| json!({
-            "engine": rim.engine,
-            "max_uplift_rim": rim.max_uplift_rim,
-            "events": rim.events,
-        })),
+        "rim": out.rim.as_ref().map(|rim| {
+            let wobble = Wobble::of(out, rim);
+            json!({
+                "engine": rim.engine,
+                "max_uplift_rim": rim.max_uplift_rim,
+                "events": rim.events,
+                "contact_travel_deg": wobble.travel.to_degrees(),
+                "regularised_tilt_rad": wobble.regularised_tilt,
+                "near_level_travel_deg": wobble.near_level_travel.to_degrees(),
+            })
+        }),
         "mechanism": out.mechanism,
         "settings": settings_json(opts, ground),
     })
@@ -487,6 +493,31 @@ fn human_summary(
 /// level the lowest point's azimuth is ill-defined and jitters).
 const WOBBLE_RISE: f64 = 1e-3;
 
+/// The contact's travel round the rim near the level above which a 3D summary cautions that
+/// the rolling is the engines' contact model's, rad (10 degrees: more than the jitter of a
+/// uniaxial run's lowest point).
+const NEAR_LEVEL_TRAVEL: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
+/// How a 3D run's contact travelled round the rim (rad), in all and at a tilt under
+/// [`crate::space3d::regularised_tilt`] (rad), where the rolling is the contact model's.
+struct Wobble {
+    travel: f64,
+    regularised_tilt: f64,
+    near_level_travel: f64,
+}
+
+impl Wobble {
+    fn of(out: &Outcome, rim: &crate::space3d::Rim3) -> Self {
+        use crate::space3d::{contact_travel, contact_travel_below, regularised_tilt};
+        let near = regularised_tilt(out.mechanism.half_width);
+        Wobble {
+            travel: contact_travel(&rim.series, WOBBLE_RISE),
+            regularised_tilt: near,
+            near_level_travel: contact_travel_below(&rim.series, WOBBLE_RISE, near),
+        }
+    }
+}
+
 /// A 3D run's own results: the largest uplift round the rim, the wobble, the events.
 fn write_rim(w: &mut String, out: &Outcome) {
     let Some(rim) = &out.rim else {
@@ -501,13 +532,21 @@ fn write_rim(w: &mut String, out: &Outcome) {
         m.azimuth,
         m.t
     );
-    let travel = crate::space3d::contact_travel(&rim.series, WOBBLE_RISE);
+    let wobble = Wobble::of(out, rim);
     let _ = writeln!(
         w,
         "3D: the contact point travelled {:.1} deg round the rim while the far rim was over {} mm up (0 for rocking in a plane)",
-        travel.to_degrees(),
+        wobble.travel.to_degrees(),
         WOBBLE_RISE * 1e3
     );
+    if wobble.near_level_travel > NEAR_LEVEL_TRAVEL {
+        let _ = writeln!(
+            w,
+            "3D: caution: {:.1} deg of that travel came at a tilt under {:.2e} rad, where the engines' near-level contact (Rapier's pivot patch, the integration's hinge) decides the rolling; it is not cross-checked there: read the uplift as an order of magnitude (README, \"Three dimensions\")",
+            wobble.near_level_travel.to_degrees(),
+            wobble.regularised_tilt
+        );
+    }
     for e in rim.events.iter().take(12) {
         let _ = writeln!(
             w,

@@ -368,8 +368,20 @@ impl Recorder3 {
 /// in a plane. Steps between consecutive such samples count; a landing's half turn to the
 /// other side (a step over 90 degrees) does not.
 pub fn contact_travel(r: &RimSeries, min_rise: f64) -> f64 {
+    travel_while(r, |i| r.max_uplift[i] > min_rise)
+}
+
+/// The part of [`contact_travel`] made while the tilt was under `max_tilt` (rad): with
+/// [`super::regularised_tilt`], the rolling that the engines' near-level contact models
+/// decide rather than the rigid rim (README, "Three dimensions").
+pub fn contact_travel_below(r: &RimSeries, min_rise: f64, max_tilt: f64) -> f64 {
+    travel_while(r, |i| r.max_uplift[i] > min_rise && r.tilt[i] < max_tilt)
+}
+
+/// The contact's travel round the rim over consecutive samples that both satisfy `counts`.
+fn travel_while(r: &RimSeries, counts: impl Fn(usize) -> bool) -> f64 {
     use std::f64::consts::{FRAC_PI_2, PI, TAU};
-    let up = |i: usize| r.max_uplift[i] > min_rise && r.contact_azimuth[i].is_finite();
+    let up = |i: usize| counts(i) && r.contact_azimuth[i].is_finite();
     (1..r.contact_azimuth.len())
         .filter(|&i| up(i) && up(i - 1))
         .map(|i| {

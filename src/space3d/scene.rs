@@ -855,9 +855,23 @@ pub fn run(
     ground: &GroundMotion,
     settings: &SimSettings,
     end: f64,
+    progress: impl FnMut(f64),
+) -> Result<Run3, Space3Error> {
+    let scene = Scene3::new(body3, ground, settings)?;
+    run_scene(scene, body3, ground, settings, end, progress)
+}
+
+/// Steps `scene` (built by [`Scene3::new`] or [`Scene3::pivoting`] from `body3`, `ground` and
+/// `settings`) from its start at `t = 0` to `end` seconds or until it overturns, recording
+/// as [`run`] does.
+pub fn run_scene(
+    mut scene: Scene3,
+    body3: &Body3,
+    ground: &GroundMotion,
+    settings: &SimSettings,
+    end: f64,
     mut progress: impl FnMut(f64),
 ) -> Result<Run3, Space3Error> {
-    let mut scene = Scene3::new(body3, ground, settings)?;
     let n = (end / settings.dt).round() as usize;
     let mut rec = Recorder3::new(body3, n + 1);
     let mut first = scene.state(vec![])?;

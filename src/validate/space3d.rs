@@ -1,7 +1,9 @@
 //! The 3D checks (`tankrock validate space3d`, and part of `validate all`): the 3D Rapier
 //! scene against the planar scene under uniaxial shaking (planar rocking by symmetry),
 //! against itself turned, against the 3D direct integration, and the vertical onset rule in
-//! both 3D engines, and the onset under circular shaking in both 3D engines.
+//! both 3D engines, the onset under circular shaking and under a two-component record in
+//! both 3D engines, and the rolling under two components from a wobble, away from the level
+//! ([`forced_wobble`]).
 //!
 //! Tolerances are the issue's: uniaxial 3D against the plane within 1 ms (onset, landings)
 //! and 1 % (largest uplift); Rapier 3D against the 3D direct integration within 2 ms (onset)
@@ -45,21 +47,40 @@ fn largest_uplift(o: &Outcome) -> f64 {
     )
 }
 
+/// The worst difference of two runs' landing times (`got`, `want`, s); NaN when their
+/// counts differ.
+fn worst_landing(got: &[f64], want: &[f64]) -> f64 {
+    if got.len() != want.len() {
+        return f64::NAN;
+    }
+    got.iter()
+        .zip(want)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The landing times of a run's planar events, s.
+fn landing_times(e: &crate::events::Events) -> Vec<f64> {
+    e.landings.iter().map(|l| l.t).collect()
+}
+
+/// The instants a 3D run's rim landed, s (its planar log also counts a contact rolling
+/// across the excitation axis as a landing of the other edge).
+fn rim_landings(r: &crate::space3d::Rim3) -> Vec<f64> {
+    use crate::space3d::events::RimEventKind;
+    r.events
+        .iter()
+        .filter(|e| e.kind == RimEventKind::Landing)
+        .map(|e| e.t)
+        .collect()
+}
+
 /// Onset, landings and largest uplift of `got` against `want`: onset and the worst landing
 /// time difference (s, at most `dt_tol`), the landing counts (equal), the largest uplift
 /// (relative, `up_tol`).
 fn agreement(label: &str, got: &Outcome, want: &Outcome, dt_tol: f64, up_tol: f64) -> Vec<Check> {
     let onset = |o: &Outcome| o.events.onset.map_or(f64::NAN, |x| x.t);
-    let lands = |o: &Outcome| o.events.landings.iter().map(|l| l.t).collect::<Vec<_>>();
-    let (lg, lw) = (lands(got), lands(want));
-    let worst = if lg.len() == lw.len() {
-        lg.iter()
-            .zip(&lw)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max)
-    } else {
-        f64::NAN
-    };
+    let worst = worst_landing(&landing_times(&got.events), &landing_times(&want.events));
     vec![
         Check::at_most(
             format!("{label}: onset time difference, s"),
@@ -68,8 +89,8 @@ fn agreement(label: &str, got: &Outcome, want: &Outcome, dt_tol: f64, up_tol: f6
         ),
         Check::relative(
             format!("{label}: landings"),
-            lg.len() as f64,
-            lw.len() as f64,
+            got.events.landings.len() as f64,
+            want.events.landings.len() as f64,
             0.0,
         ),
         Check::at_most(
@@ -140,10 +161,116 @@ pub fn checks(
         w.azimuth_error.to_degrees(),
         1.0,
     ));
+    out.extend(forced_wobble(block, models_dir, s)?);
     Ok(out)
 }
 
-/// Rapier 3D against the 3D direct integration through a free wobble ([`free_wobble`]).
+/// The drum's circular shaking of [`forced_wobble`]: 0.5 m/s^2 on both axes, 90 degrees
+/// apart, turning at the wobble's 4 rad/s of precession, with it (`with = true`) or against
+/// it, for three of its cycles (4.7 s) from `t = 0`.
+pub fn circular_at_precession(with: bool) -> Result<GroundMotion, crate::error::ArgError> {
+    use crate::excitation::Motion;
+    let period = std::f64::consts::TAU / 4.0;
+    let phase = if with { 90f64 } else { -90f64 }.to_radians();
+    GroundMotion::harmonic(0.5, period, 0.0, 3.0 * period)
+        .with_horizontal_y(Motion::harmonic(0.5, period, 0.0, 3.0 * period).with_phase(phase))
+}
+
+/// Rolling under two horizontal components, Rapier 3D against the 3D direct integration:
+/// the Housner block as a drum started on the free wobble's state ([`wobble_start`]) and
+/// shaken, [`wobble_agreement`]. From a wobble the tilt stays away from the level (it does
+/// not fall below 0.015 rad), where both engines model the same rolling; from rest the tilt
+/// starts at the level, where each regularises the turning contact its own way and the two
+/// part (README, "Three dimensions").
+///
+/// Cases: circular shaking turning with the precession and against it
+/// ([`circular_at_precession`], 3 s); El Centro 1940 at its recorded scale, both horizontal
+/// components (180 along x, 270 along y, 4 s), which throws the drum over at 3.6 s.
+///
+/// Tolerances: the 2 % for the largest rim uplift, the same 2 % of the tilt's swing
+/// for the lean (tilt and its azimuth in one figure, [`WobbleAgreement::lean_error`]), the
+/// rim landings equal in number and within 2 ms (the onset tolerance), the
+/// overturning time within 10 ms (a slow fall, as the plane's `validate overturn`).
+/// Measured at dt 1e-4 s: uplift 0.22 % / 0.07 %, lean 1.34 % / 1.13 % / 0.93 %, no landings,
+/// overturning 6.8 ms apart. Rapier's part is first order in its step: at 5e-5 s the lean
+/// errors are 0.67 % / 0.56 % / 0.46 % and the overturning 3.4 ms; the last check asks that
+/// halving the step halve the record's lean error (ratio 1.5-2.5, measured 2.0), so a
+/// modelling difference, which would not shrink with the step, fails it.
+fn forced_wobble(
+    block: &Model,
+    models_dir: &std::path::Path,
+    s: &SimSettings,
+) -> Result<Vec<Check>, RunError> {
+    let body = crate::space3d::Body3::of(&run::mechanism(block, &RunOptions::default())?)?;
+    let arg = |e: crate::error::ArgError| RunError::Arg(e);
+    let mut out = Vec::new();
+    for (with, name) in [(true, "with"), (false, "against")] {
+        let ground = circular_at_precession(with).map_err(arg)?;
+        let w = wobble_agreement(&body, wobble_start(&body), &ground, s, 3.0)?;
+        out.extend(wobble_checks(
+            &format!("drum 3D from a wobble, circular shaking {name} the precession, 3 s"),
+            &w,
+        ));
+    }
+    let record = |scale: f64| -> Result<GroundMotion, RunError> {
+        let x = elcentro(models_dir, "elcentro-1940-180.AT2", scale)?;
+        let y = elcentro(models_dir, "elcentro-1940-270.AT2", scale)?;
+        GroundMotion::record(x)
+            .with_horizontal_y(crate::excitation::Motion::Record(y))
+            .map_err(arg)
+    };
+    let label = "drum 3D from a wobble, El Centro 1940 (180 + 270), 4 s";
+    let w = wobble_agreement(&body, wobble_start(&body), &record(1.0)?, s, 4.0)?;
+    out.extend(wobble_checks(label, &w));
+    let fell = |x: Option<f64>| x.unwrap_or(f64::NAN);
+    out.push(Check::at_most(
+        format!("{label}: overturning time, Rapier vs ODE, s"),
+        (fell(w.overturned.0) - fell(w.overturned.1)).abs(),
+        1e-2,
+    ));
+    let half = SimSettings {
+        dt: s.dt / 2.0,
+        ..*s
+    };
+    let w_half = wobble_agreement(&body, wobble_start(&body), &record(1.0)?, &half, 4.0)?;
+    out.push(Check::relative(
+        format!("{label}: lean error at dt over that at dt / 2 (first order in the step)"),
+        w.lean_error / w_half.lean_error,
+        2.0,
+        0.25,
+    ));
+    Ok(out)
+}
+
+/// The checks of one forced wobble: largest rim uplift, lean, rim landings.
+fn wobble_checks(label: &str, w: &WobbleAgreement) -> Vec<Check> {
+    vec![
+        Check::relative(
+            format!("{label}: largest rim uplift, Rapier vs ODE, m"),
+            w.max_uplift_rim.0,
+            w.max_uplift_rim.1,
+            2e-2,
+        ),
+        Check::at_most(
+            format!("{label}: lean, Rapier vs ODE, worst difference / swing"),
+            w.lean_error / (w.tilt_range.1 - w.tilt_range.0),
+            2e-2,
+        ),
+        Check::relative(
+            format!("{label}: rim landings, Rapier vs ODE"),
+            w.landings.0 as f64,
+            w.landings.1 as f64,
+            0.0,
+        ),
+        Check::at_most(
+            format!("{label}: worst rim landing time difference, s"),
+            w.landing_error,
+            2e-3,
+        ),
+    ]
+}
+
+/// Rapier 3D against the 3D direct integration from the same wobble ([`wobble_agreement`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WobbleAgreement {
     /// The tilt's range over the run (the integration's), rad.
@@ -152,32 +279,61 @@ pub struct WobbleAgreement {
     pub tilt_error: f64,
     /// The worst difference of the azimuth the centre line leans towards, rad.
     pub azimuth_error: f64,
+    /// The worst distance between the two engines' leans, each the tilt (rad) in the
+    /// direction of its azimuth: the tilt and its azimuth in one figure that stays well
+    /// conditioned where the tilt is small, rad.
+    pub lean_error: f64,
+    /// The largest rim uplift of the run, Rapier and the integration, m.
+    pub max_uplift_rim: (f64, f64),
+    /// Landings, Rapier and the integration.
+    pub landings: (usize, usize),
+    /// The worst difference of the landing times when the counts agree (NaN otherwise), s.
+    pub landing_error: f64,
+    /// When the body overturned, Rapier and the integration, s.
+    pub overturned: (Option<f64>, Option<f64>),
 }
 
-/// A free, nutating wobble of `body` (its steady precession at tilt 0.1 and 4 rad/s of
-/// precession, [`crate::space3d::steady_precession_spin`], its angular velocity disturbed
-/// by (0.3, 0, -0.2) rad/s, no ground motion) from the same state in both 3D engines
-/// ([`crate::space3d::scene::Scene3::pivoting`],
-/// [`crate::space3d::ode::simulate_pivoting`]), 2 s at the Rapier step: the rolling away
-/// from the level, which both engines model alike. On the Housner block as a drum the tilt
-/// swings over 0.014-0.134 rad.
-///
-/// Tolerances (`validate space3d`): the worst tilt difference at most 1 % of the swing and
-/// the lean's azimuth within 1 degree; measured 0.36 % and 0.15 degree (the soft contact's
-/// penetration and the Rapier start's unshifted velocities, a phase error of `dt / 2`).
-pub fn free_wobble(
+/// The wobble both engines start from in [`wobble_agreement`]: the body's steady precession
+/// at tilt 0.1 rad and 4 rad/s of precession ([`crate::space3d::steady_precession_spin`]),
+/// its angular velocity disturbed by (0.3, 0, -0.2) rad/s: `(orientation, omega)`.
+pub fn wobble_start(
     body: &crate::space3d::Body3,
-    s: &SimSettings,
-) -> Result<WobbleAgreement, RunError> {
-    use crate::space3d::{scene::Scene3, steady_precession_spin, tilt};
+) -> (
+    rapier3d_f64::prelude::Rotation,
+    rapier3d_f64::prelude::Vector,
+) {
+    use crate::space3d::steady_precession_spin;
     use rapier3d_f64::prelude::{Rotation, Vector};
-    use std::f64::consts::{PI, TAU};
-    let still = GroundMotion::pulse(0.0, 0.0, 0.0);
     let (theta, big_omega) = (0.1f64, 4.0f64);
     let rot = Rotation::from_axis_angle(Vector::NEG_Z, theta);
     let omega = Vector::Y * big_omega
         + rot * Vector::Y * steady_precession_spin(body, theta, big_omega)
         + Vector::new(0.3, 0.0, -0.2);
+    (rot, omega)
+}
+
+/// A nutating wobble of `body` ([`wobble_start`]) under `ground` for `end` s, from the same
+/// state in both 3D engines ([`crate::space3d::scene::Scene3::pivoting`],
+/// [`crate::space3d::ode::simulate_pivoting`]) at the Rapier step: the rolling away from the
+/// level, which both engines model alike (they part where the tilt passes near zero, where
+/// each regularises the turning contact its own way: README, "Three dimensions").
+///
+/// Free ([`free_wobble`]) on the Housner block as a drum the tilt swings over 0.014-0.134
+/// rad; measured 0.36 % of the swing and 0.15 degree (the soft contact's penetration and the
+/// Rapier start's unshifted velocities, a phase error of `dt / 2`).
+pub fn wobble_agreement(
+    body: &crate::space3d::Body3,
+    start: (
+        rapier3d_f64::prelude::Rotation,
+        rapier3d_f64::prelude::Vector,
+    ),
+    ground: &GroundMotion,
+    s: &SimSettings,
+    end: f64,
+) -> Result<WobbleAgreement, RunError> {
+    use crate::space3d::scene::{run_scene, Scene3};
+    use std::f64::consts::{PI, TAU};
+    let (rot, omega) = start;
     let settings = crate::space3d::ode::Ode3Settings {
         output_dt: s.dt,
         law: crate::impact::Law {
@@ -186,23 +342,56 @@ pub fn free_wobble(
         },
         ..Default::default()
     };
-    let ode = crate::space3d::ode::simulate_pivoting(body, &still, 2.0, &settings, rot, omega)?;
-    let mut scene = Scene3::pivoting(body, &still, s, rot, omega)?;
-    let r = &ode.rim.series;
+    let ode = crate::space3d::ode::simulate_pivoting(body, ground, end, &settings, rot, omega)?;
+    let scene = Scene3::pivoting(body, ground, s, rot, omega)?;
+    let rapier = run_scene(scene, body, ground, s, end, |_| {})?;
+    let (r, o) = (&rapier.rim.series, &ode.rim.series);
     let mut w = WobbleAgreement {
         tilt_range: (f64::INFINITY, 0.0),
         tilt_error: 0.0,
         azimuth_error: 0.0,
+        lean_error: 0.0,
+        max_uplift_rim: (
+            rapier.rim.max_uplift_rim.value,
+            ode.rim.max_uplift_rim.value,
+        ),
+        landings: (
+            rim_landings(&rapier.rim).len(),
+            rim_landings(&ode.rim).len(),
+        ),
+        landing_error: worst_landing(&rim_landings(&rapier.rim), &rim_landings(&ode.rim)),
+        overturned: (
+            rapier.events.overturned.map(|x| x.t),
+            ode.events.overturned.map(|x| x.t),
+        ),
     };
-    for i in 1..r.tilt.len() {
-        let x = scene.step()?;
-        let (angle, lean) = tilt(x.rot);
-        w.tilt_range = (w.tilt_range.0.min(r.tilt[i]), w.tilt_range.1.max(r.tilt[i]));
-        w.tilt_error = w.tilt_error.max((angle - r.tilt[i]).abs());
-        let d = (lean - r.tilt_azimuth[i] + PI).rem_euclid(TAU) - PI;
+    for i in 1..r.tilt.len().min(o.tilt.len()) {
+        w.tilt_range = (w.tilt_range.0.min(o.tilt[i]), w.tilt_range.1.max(o.tilt[i]));
+        w.tilt_error = w.tilt_error.max((r.tilt[i] - o.tilt[i]).abs());
+        let d = (r.tilt_azimuth[i] - o.tilt_azimuth[i] + PI).rem_euclid(TAU) - PI;
         w.azimuth_error = w.azimuth_error.max(d.abs());
+        let lean = |tilt: f64, az: f64| (tilt * az.cos(), tilt * az.sin());
+        let (a, b) = (
+            lean(r.tilt[i], r.tilt_azimuth[i]),
+            lean(o.tilt[i], o.tilt_azimuth[i]),
+        );
+        w.lean_error = w.lean_error.max((a.0 - b.0).hypot(a.1 - b.1));
     }
     Ok(w)
+}
+
+/// The free wobble: [`wobble_agreement`] without ground motion, 2 s.
+pub fn free_wobble(
+    body: &crate::space3d::Body3,
+    s: &SimSettings,
+) -> Result<WobbleAgreement, RunError> {
+    wobble_agreement(
+        body,
+        wobble_start(body),
+        &GroundMotion::pulse(0.0, 0.0, 0.0),
+        s,
+        2.0,
+    )
 }
 
 /// The drum thrown over by a 6 m/s^2 sine of 2 s period (it falls at 0.86 s, in the first
@@ -270,17 +459,18 @@ fn onset_agreement(
     ))
 }
 
-/// A bundled El Centro 1940 component (`models/records/`), scaled by 2.
+/// A bundled El Centro 1940 component (`models/records/`), scaled by `scale`.
 fn elcentro(
     models_dir: &std::path::Path,
     name: &str,
+    scale: f64,
 ) -> Result<crate::excitation::Record, RunError> {
     use crate::excitation::{read_record, AccelUnit};
     read_record(
         &models_dir.join("records").join(name),
         AccelUnit::MetresPerSecondSquared,
     )
-    .map(|r| r.scaled(2.0))
+    .map(|r| r.scaled(scale))
     .map_err(|e| RunError::Arg(crate::error::ArgError::new("records", e.to_string())))
 }
 
@@ -297,10 +487,12 @@ fn record_pair_onset(
     models_dir: &std::path::Path,
     s: &SimSettings,
 ) -> Result<Vec<Check>, RunError> {
-    let pair =
-        GroundMotion::record(elcentro(models_dir, "elcentro-1940-180.AT2")?).with_horizontal_y(
-            crate::excitation::Motion::Record(elcentro(models_dir, "elcentro-1940-270.AT2")?),
-        )?;
+    let pair = GroundMotion::record(elcentro(models_dir, "elcentro-1940-180.AT2", 2.0)?)
+        .with_horizontal_y(crate::excitation::Motion::Record(elcentro(
+            models_dir,
+            "elcentro-1940-270.AT2",
+            2.0,
+        )?))?;
     let (lag, turn) = onset_agreement(tank, &pair, s, 1.9)?;
     Ok(vec![
         Check::at_most(
