@@ -233,8 +233,10 @@ pub fn header(axes: &[Axis]) -> String {
     header_for(axes, Space::Plane)
 }
 
-/// The CSV header of a sweep over `axes` in `space`: a 3D sweep has two more columns before
-/// `error`, the largest uplift round the rim and its material azimuth.
+/// The CSV header of a sweep over `axes` in `space`: a 3D sweep has three more columns before
+/// `error`, the largest uplift round the rim, its material azimuth, and the contact's travel
+/// round the rim at a tilt where the rolling is the contact model's
+/// ([`crate::space3d::Wobble`]; over 10 degrees, read the row as an order of magnitude).
 pub fn header_for(axes: &[Axis], space: Space) -> String {
     let mut h = String::from("case");
     for a in axes {
@@ -243,7 +245,7 @@ pub fn header_for(axes: &[Axis], space: Space) -> String {
     }
     h.push_str(",rocked,onset_s,onset_edge,landings,hops,max_uplift_left_m,max_uplift_right_m,max_theta_ddot_filtered_radps2,effective_s,first_peak_radps2,first_estimate_radps2,first_ratio,effective_restitution,max_slip_m,overturned_s,");
     if space == Space::ThreeD {
-        h.push_str("max_uplift_rim_m,max_uplift_rim_azimuth_deg,");
+        h.push_str("max_uplift_rim_m,max_uplift_rim_azimuth_deg,near_level_travel_deg,");
     }
     h.push_str("error");
     h
@@ -568,16 +570,22 @@ fn row_of(mut row: String, outcome: Result<run::Outcome, String>, space: Space) 
             );
             if three_d {
                 let m = out.rim.as_ref().map(|r| r.max_uplift_rim);
+                let near = out.rim.as_ref().map(|r| {
+                    crate::space3d::Wobble::of(&r.series, out.mechanism.half_width)
+                        .near_level_travel
+                        .to_degrees()
+                });
                 let _ = write!(
                     row,
-                    "{},{},",
+                    "{},{},{},",
                     f(m.map(|m| m.value)),
-                    f(m.map(|m| m.azimuth))
+                    f(m.map(|m| m.azimuth)),
+                    f(near)
                 );
             }
         }
         Err(e) => {
-            let gap = if three_d { ",," } else { "" };
+            let gap = if three_d { ",,," } else { "" };
             let _ = write!(row, ",,,,,,,,,,,,,,,,{gap}\"{}\"", e.replace('"', "'"));
         }
     }

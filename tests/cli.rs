@@ -922,8 +922,13 @@ fn a_3d_run_from_the_command_line() {
     let text = String::from_utf8_lossy(&sweep.stdout);
     let head: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     assert_eq!(
-        &head[head.len() - 3..],
-        ["max_uplift_rim_m", "max_uplift_rim_azimuth_deg", "error"],
+        &head[head.len() - 4..],
+        [
+            "max_uplift_rim_m",
+            "max_uplift_rim_azimuth_deg",
+            "near_level_travel_deg",
+            "error"
+        ],
         "{head:?}"
     );
     for row in text.lines().skip(1) {

@@ -432,7 +432,7 @@ fn json_summary(
         "sloshing": sloshing_peaks(out).map(|(d, f)| json!({"max_disp": d, "max_force": f})),
         "max_uplift_rim": out.rim.as_ref().map(|rim| rim.max_uplift_rim),
         "rim": out.rim.as_ref().map(|rim| {
-            let wobble = Wobble::of(out, rim);
+            let wobble = crate::space3d::Wobble::of(&rim.series, out.mechanism.half_width);
             json!({
                 "engine": rim.engine,
                 "max_uplift_rim": rim.max_uplift_rim,
@@ -489,37 +489,14 @@ fn human_summary(
     s
 }
 
-/// The far rim's rise above which the contact point's travel counts as wobble, m (near the
-/// level the lowest point's azimuth is ill-defined and jitters).
-const WOBBLE_RISE: f64 = 1e-3;
-
 /// The contact's travel round the rim near the level above which a 3D summary cautions that
 /// the rolling is the engines' contact model's, rad (10 degrees: more than the jitter of a
 /// uniaxial run's lowest point).
 const NEAR_LEVEL_TRAVEL: f64 = 10.0 * std::f64::consts::PI / 180.0;
 
-/// How a 3D run's contact travelled round the rim (rad), in all and at a tilt under
-/// [`crate::space3d::regularised_tilt`] (rad), where the rolling is the contact model's.
-struct Wobble {
-    travel: f64,
-    regularised_tilt: f64,
-    near_level_travel: f64,
-}
-
-impl Wobble {
-    fn of(out: &Outcome, rim: &crate::space3d::Rim3) -> Self {
-        use crate::space3d::{contact_travel, contact_travel_below, regularised_tilt};
-        let near = regularised_tilt(out.mechanism.half_width);
-        Wobble {
-            travel: contact_travel(&rim.series, WOBBLE_RISE),
-            regularised_tilt: near,
-            near_level_travel: contact_travel_below(&rim.series, WOBBLE_RISE, near),
-        }
-    }
-}
-
 /// A 3D run's own results: the largest uplift round the rim, the wobble, the events.
 fn write_rim(w: &mut String, out: &Outcome) {
+    use crate::space3d::{Wobble, WOBBLE_RISE};
     let Some(rim) = &out.rim else {
         return;
     };
@@ -532,7 +509,7 @@ fn write_rim(w: &mut String, out: &Outcome) {
         m.azimuth,
         m.t
     );
-    let wobble = Wobble::of(out, rim);
+    let wobble = Wobble::of(&rim.series, out.mechanism.half_width);
     let _ = writeln!(
         w,
         "3D: the contact point travelled {:.1} deg round the rim while the far rim was over {} mm up (0 for rocking in a plane)",

@@ -363,6 +363,35 @@ impl Recorder3 {
     }
 }
 
+/// The far rim's rise above which the contact point's travel counts as wobble in
+/// [`Wobble`], m (near the level the lowest point's azimuth is ill-defined and jitters).
+pub const WOBBLE_RISE: f64 = 1e-3;
+
+/// How a 3D run's contact travelled round the rim while the far rim was over
+/// [`WOBBLE_RISE`] up, in all and at a tilt under [`super::regularised_tilt`], where the
+/// rolling is the engines' near-level contact model's and not cross-checked.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Wobble {
+    /// The contact's travel round the rim ([`contact_travel`]), rad.
+    pub travel: f64,
+    /// The tilt under which the contact model decides the rolling, rad.
+    pub regularised_tilt: f64,
+    /// The part of `travel` made under that tilt, rad.
+    pub near_level_travel: f64,
+}
+
+impl Wobble {
+    /// The wobble of a run's rim series `rim` on a base of radius `radius` (m).
+    pub fn of(rim: &RimSeries, radius: f64) -> Self {
+        let near = super::regularised_tilt(radius);
+        Wobble {
+            travel: contact_travel(rim, WOBBLE_RISE),
+            regularised_tilt: near,
+            near_level_travel: contact_travel_below(rim, WOBBLE_RISE, near),
+        }
+    }
+}
+
 /// How far the contact point travelled round the rim (rad) over the samples at which the
 /// rim's largest uplift exceeded `min_rise` (m): the measure of the wobble, zero for rocking
 /// in a plane. Steps between consecutive such samples count; a landing's half turn to the

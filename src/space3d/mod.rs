@@ -33,7 +33,8 @@ pub mod ode;
 pub mod scene;
 
 pub use events::{
-    contact_travel, contact_travel_below, Rim3, RimEvent, RimEventKind, RimSeries, RIM_AZIMUTHS_DEG,
+    contact_travel, contact_travel_below, Rim3, RimEvent, RimEventKind, RimSeries, Wobble,
+    RIM_AZIMUTHS_DEG, WOBBLE_RISE,
 };
 
 use rapier3d_f64::prelude::{Rotation, Vector};
