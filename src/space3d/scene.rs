@@ -210,6 +210,9 @@ pub struct Scene3 {
     applied: Vector,
     /// A landing in the last step: time, landing point (world), omega before and after.
     landing: Option<(f64, Vector, Vector, Vector)>,
+    /// The next step starts its contacts cold (no warm start): after a landing, whose
+    /// step's impulses the manifold still holds for the old contact.
+    cold_start: bool,
     /// The back points' normal impulse over the last two flat steps (older, newer), N s.
     back_history: [f64; 2],
     /// When the back points' load reached zero while flat, s.
@@ -258,6 +261,7 @@ impl Scene3 {
             prev_momentum: Vector::ZERO,
             applied: Vector::ZERO,
             landing: None,
+            cold_start: false,
             back_history: [0.0; 2],
             unloaded_at: None,
             onset: None,
@@ -505,7 +509,16 @@ impl Scene3 {
             points: std::mem::take(&mut self.points),
             warm: std::mem::take(&mut self.warm),
         };
+        // After a landing the manifold's stored impulses are the landing step's (the
+        // overshoot's push-out, 50 times the weight, on the old pivot's points): a warm
+        // start from them kicks the new contact sideways (measured: omega_x = 8.9e-4 rad/s
+        // in a uniaxial run at dt 1.5e-4 s). That one step starts cold.
+        let warm_coefficient = self.world.integration_parameters.warmstart_coefficient;
+        if std::mem::take(&mut self.cold_start) {
+            self.world.integration_parameters.warmstart_coefficient = 0.0;
+        }
         self.world.step_with_events(&hooks, &());
+        self.world.integration_parameters.warmstart_coefficient = warm_coefficient;
         self.points = hooks.points;
         self.steps += 1;
         let t0 = self.t;
@@ -656,6 +669,7 @@ impl Scene3 {
         body.set_linvel(v1, true);
         body.set_angvel(w1, true);
         self.landing = Some((t_contact, b, omega, w1));
+        self.cold_start = true;
     }
 
     /// The state at the end of the step.
