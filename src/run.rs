@@ -328,6 +328,7 @@ fn prepare(model: &Model, ground: &GroundMotion, opts: &RunOptions) -> Result<Me
         return Err(RunError::End(opts.end));
     }
     let mech = mechanism(model, opts)?;
+    check_patch_depth(opts)?;
     if let Some((t, gravity)) = ground.first_weightless(mech.g, opts.end, opts.sim.dt) {
         return Err(RunError::Weightless { t, gravity });
     }
@@ -338,6 +339,26 @@ fn prepare(model: &Model, ground: &GroundMotion, opts: &RunOptions) -> Result<Me
         }
     }
     Ok(mech)
+}
+
+/// The pivot patch ([`sim::SimSettings::patch_depth`]): a positive depth of at most 1 mm,
+/// and only for the 3D Rapier scene, which alone has one.
+fn check_patch_depth(opts: &RunOptions) -> Result<(), RunError> {
+    let d = opts.sim.patch_depth;
+    let arg = |problem: String| {
+        Err(RunError::Arg(crate::error::ArgError::new(
+            "--patch-depth",
+            problem,
+        )))
+    };
+    if !(d.is_finite() && d > 0.0 && d <= 1e-3) {
+        return arg(format!("must be in (0, 1e-3] m, got {d}"));
+    }
+    let rapier_3d = opts.space == Space::ThreeD && opts.engine == Engine::Rapier;
+    if d != crate::space3d::scene::PATCH_DEPTH && !rapier_3d {
+        return arg("is the 3D Rapier scene's pivot patch; use it with --space 3d --engine rapier (the plane's engines stand on two edges, the 3D integration rocks on a hinge near the level)".into());
+    }
+    Ok(())
 }
 
 /// An engine's series and events to the run's outcome: Rapier's landing impulses taken out

@@ -41,6 +41,8 @@ pub enum Param {
     /// ([`GroundMotion::with_azimuth`]; with a record pair, the plane's engines take
     /// `a_1 cos - a_2 sin` of it).
     Azimuth,
+    /// The 3D Rapier scene's pivot patch, m ([`crate::sim::SimSettings::patch_depth`]).
+    PatchDepth,
 }
 
 impl Param {
@@ -56,11 +58,12 @@ impl Param {
             "record" => Param::Record,
             "vertical_amplitude" => Param::VerticalAmplitude,
             "azimuth" => Param::Azimuth,
+            "patch_depth" => Param::PatchDepth,
             other => {
                 return Err(ArgError::new(
                     "--grid",
                     format!(
-                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale, record, vertical_amplitude, azimuth)"
+                        "unknown parameter '{other}' (known: amplitude, period, restitution, uplift_width, friction, scale, record, vertical_amplitude, azimuth, patch_depth)"
                     ),
                 ))
             }
@@ -78,6 +81,7 @@ impl Param {
             Param::Record => "record",
             Param::VerticalAmplitude => "vertical_amplitude_mps2",
             Param::Azimuth => "azimuth_deg",
+            Param::PatchDepth => "patch_depth_m",
         }
     }
 }
@@ -463,6 +467,9 @@ fn case_setup(
     if let Some(mu) = get(Param::Friction) {
         opts.sim.friction = mu;
     }
+    if let Some(d) = get(Param::PatchDepth) {
+        opts.sim.patch_depth = d;
+    }
     let ground = match template {
         MotionTemplate::Fe => GroundMotion::fe_protocol(get(Param::Amplitude).unwrap_or(1.0)),
         MotionTemplate::Harmonic {
@@ -570,11 +577,10 @@ fn row_of(mut row: String, outcome: Result<run::Outcome, String>, space: Space) 
             );
             if three_d {
                 let m = out.rim.as_ref().map(|r| r.max_uplift_rim);
-                let near = out.rim.as_ref().map(|r| {
-                    crate::space3d::Wobble::of(&r.series, out.mechanism.half_width)
-                        .near_level_travel
-                        .to_degrees()
-                });
+                let near = out
+                    .rim
+                    .as_ref()
+                    .map(|r| crate::space3d::Wobble::of(r).near_level_travel.to_degrees());
                 let _ = write!(
                     row,
                     "{},{},{},",

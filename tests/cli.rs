@@ -934,6 +934,13 @@ fn a_3d_run_from_the_command_line() {
     for row in text.lines().skip(1) {
         assert_eq!(row.split(',').count(), head.len(), "{row}");
     }
+    let plane_patch = tankrock(&["simulate", "models/lng-51m.toml", "--patch-depth", "1e-6"]);
+    assert_eq!(plane_patch.status.code(), Some(2));
+    let msg = String::from_utf8_lossy(&plane_patch.stderr);
+    assert!(
+        msg.contains("--patch-depth") && msg.contains("--space 3d"),
+        "a patch depth in the plane must be refused, naming the flag: {msg}"
+    );
     let refused = tankrock(&["simulate", "models/twodof.toml", "--space", "3d"]);
     assert_eq!(refused.status.code(), Some(2));
     let msg = String::from_utf8_lossy(&refused.stderr);

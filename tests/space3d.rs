@@ -327,3 +327,62 @@ fn rapier_follows_the_integration_through_circular_shaking_from_a_wobble() {
     );
     assert_eq!(w.landings, (0, 0), "no landing from this wobble");
 }
+
+/// The pivot patch (`SimSettings::patch_depth`, `--patch-depth`) stands for how flat the base
+/// meets its foundation near the level. Uniaxial rocking is planar, about the rim's tangent,
+/// which the patch lies along, so it must not depend on it: at 0.01 um and 100 um the FE
+/// run's landings stay within 0.1 ms and its largest rim uplift within 0.1 % of the default
+/// 0.3 um (measured: the same 15 landings to 1e-5 s, uplift within 1.3e-5). Under circular
+/// shaking the rolling is the patch's (README, "Three dimensions"): at 1 um the largest rim
+/// uplift to 3 s must differ from the default's by more than 20 % (measured 127 against 73 mm
+/// to 5 s), or the setting does not reach the scene.
+#[test]
+fn the_pivot_patch_leaves_uniaxial_rocking_alone() {
+    let model = common::load("lng-51m.toml");
+    let at = |ground: &GroundMotion, depth: f64, end: f64| {
+        let opts = RunOptions {
+            engine: Engine::Rapier,
+            space: Space::ThreeD,
+            end,
+            sim: tankrock::sim::SimSettings {
+                patch_depth: depth,
+                ..Default::default()
+            },
+            ..RunOptions::default()
+        };
+        run::run(&model, ground, &opts, |_| {}).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let rim_peak = |o: &Outcome| o.rim.as_ref().unwrap().max_uplift_rim.value;
+    let fe = GroundMotion::fe_protocol(1.0);
+    let default = at(&fe, tankrock::space3d::scene::PATCH_DEPTH, 5.0);
+    for depth in [1e-8, 1e-4] {
+        let o = at(&fe, depth, 5.0);
+        let (a, b) = (landing_times(&default), landing_times(&o));
+        assert_eq!(a.len(), b.len(), "landings at {depth} m: {b:?} vs {a:?}");
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            assert!(
+                (x - y).abs() < 1e-4,
+                "landing {k} at {depth} m: {y} vs {x} s"
+            );
+        }
+        let (u0, u) = (rim_peak(&default), rim_peak(&o));
+        assert!(
+            (u / u0 - 1.0).abs() < 1e-3,
+            "uplift at {depth} m: {u} vs {u0} m"
+        );
+    }
+    let circular = fe
+        .clone()
+        .with_horizontal_y(
+            tankrock::excitation::Motion::fe_protocol(1.0).with_phase(std::f64::consts::FRAC_PI_2),
+        )
+        .unwrap();
+    let (u0, u) = (
+        rim_peak(&at(&circular, tankrock::space3d::scene::PATCH_DEPTH, 3.0)),
+        rim_peak(&at(&circular, 1e-6, 3.0)),
+    );
+    assert!(
+        (u / u0 - 1.0).abs() > 0.2,
+        "circular shaking: uplift {u} m at 1 um against {u0} m at the default; the patch must reach the scene"
+    );
+}

@@ -226,6 +226,12 @@ pub struct EngineArgs {
     /// Damping ratio of the soft contact. Default 10.
     #[arg(long, value_name = "ZETA")]
     pub contact_damping: Option<f64>,
+    /// The 3D Rapier scene's pivot patch, m: the depth below the lowest rim point to which
+    /// the rim's arc carries the pivot's contact (how flat the base meets the ground near the
+    /// level). Default 3e-7. Uniaxial rocking does not depend on it; the rolling under two
+    /// components does (README, "Three dimensions"). Only with --space 3d --engine rapier.
+    #[arg(long, value_name = "M")]
+    pub patch_depth: Option<f64>,
     /// Contact geometry of the base: cuboid, cylinder or hull:N (an N-gon prism). Default
     /// cuboid.
     #[arg(long, value_name = "GEOMETRY")]
@@ -578,6 +584,9 @@ pub fn run_options(e: &EngineArgs, ground: &GroundMotion) -> Result<RunOptions> 
     }
     if let Some(z) = e.contact_damping {
         o.sim.contact_damping = z;
+    }
+    if let Some(d) = e.patch_depth {
+        o.sim.patch_depth = d;
     }
     if let Some(mu) = e.friction {
         o.sim.friction = mu;

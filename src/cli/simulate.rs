@@ -432,7 +432,7 @@ fn json_summary(
         "sloshing": sloshing_peaks(out).map(|(d, f)| json!({"max_disp": d, "max_force": f})),
         "max_uplift_rim": out.rim.as_ref().map(|rim| rim.max_uplift_rim),
         "rim": out.rim.as_ref().map(|rim| {
-            let wobble = crate::space3d::Wobble::of(&rim.series, out.mechanism.half_width);
+            let wobble = crate::space3d::Wobble::of(rim);
             json!({
                 "engine": rim.engine,
                 "max_uplift_rim": rim.max_uplift_rim,
@@ -509,7 +509,7 @@ fn write_rim(w: &mut String, out: &Outcome) {
         m.azimuth,
         m.t
     );
-    let wobble = Wobble::of(&rim.series, out.mechanism.half_width);
+    let wobble = Wobble::of(rim);
     let _ = writeln!(
         w,
         "3D: the contact point travelled {:.1} deg round the rim while the far rim was over {} mm up (0 for rocking in a plane)",
@@ -551,8 +551,8 @@ fn write_engine(w: &mut String, opts: &RunOptions) {
             let si = &opts.sim;
             let _ = writeln!(
                 w,
-                "engine: rapier3d-f64 in 3D (six degrees of freedom on the circular rim), dt {} s, contact {} Hz zeta {}, friction {}, restitution {}, landings by the impact law",
-                si.dt, si.contact_hz, si.contact_damping, si.friction, si.restitution
+                "engine: rapier3d-f64 in 3D (six degrees of freedom on the circular rim), dt {} s, contact {} Hz zeta {}, pivot patch {} m deep, friction {}, restitution {}, landings by the impact law",
+                si.dt, si.contact_hz, si.contact_damping, si.patch_depth, si.friction, si.restitution
             );
         }
         Engine::Rapier => {

@@ -54,9 +54,9 @@ pub enum Frame {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SimSettings {
     /// Time step, s. The default 1e-4 s: `validate all` and every test hold there, and up to
-    /// 1.25e-4 s (`validate all` alone to 1.75e-4 s); at 1.8e-4 and 2e-4 s the tank's
-    /// e = 0.7 rebound train departs from the direct integration (`tests/README.md`,
-    /// "Speed" and "Longer steps").
+    /// 1.25e-4 s; at 1.5e-4 and 1.75e-4 s the 3D rolling from a wobble exceeds its
+    /// tolerances (a first-order step error), at 2e-4 s also the tank's e = 0.7 rebound
+    /// train (`tests/README.md`, "Speed" and "Longer steps").
     pub dt: f64,
     /// Solver substeps per step (`num_solver_iterations`).
     pub substeps: usize,
@@ -85,6 +85,13 @@ pub struct SimSettings {
     pub frame: Frame,
     /// Anchor the body (a fixed body: no rocking, no sliding), to check the oscillator alone.
     pub anchored: bool,
+    /// The 3D Rapier scene's pivot patch: the depth below its lowest point to which the
+    /// rim's arc carries the pivot's contact, m (default
+    /// [`crate::space3d::scene::PATCH_DEPTH`], 0.3 um). It stands for how flat a real base
+    /// meets its foundation near the level; the rolling under two components depends on it
+    /// (README, "Three dimensions"), uniaxial rocking does not. Other engines refuse a value
+    /// other than the default.
+    pub patch_depth: f64,
 }
 
 impl SimSettings {
@@ -117,6 +124,7 @@ impl Default for SimSettings {
             impact: ImpactMode::Law,
             frame: Frame::Ground,
             anchored: false,
+            patch_depth: crate::space3d::scene::PATCH_DEPTH,
         }
     }
 }

@@ -131,6 +131,9 @@ pub struct Rim3 {
     pub events: Vec<RimEvent>,
     /// The largest uplift around the rim (zero at azimuth 0 for a run that never rocks).
     pub max_uplift_rim: MaxUplift,
+    /// The tilt under which the run's rolling is the engines' near-level contact model's
+    /// ([`super::regularised_tilt`] of the base and the run's pivot patch), rad.
+    pub regularised_tilt: f64,
 }
 
 /// Builds a 3D run's series and events from its engine's states and impacts.
@@ -346,8 +349,11 @@ impl Recorder3 {
             .count()
     }
 
-    /// Finishes at the run's end `t_end`: the planar series and events, and the 3D part.
+    /// Finishes at the run's end `t_end`: the planar series and events, and the 3D part
+    /// (its [`Rim3::regularised_tilt`] at the default pivot patch; a run with another sets
+    /// its own).
     pub fn finish(self, engine: &'static str, t_end: f64) -> (Series, Events, Rim3) {
+        let regularised_tilt = super::regularised_tilt(self.body.radius, super::scene::PATCH_DEPTH);
         let mut series = self.series;
         series.hold_first_rates();
         (
@@ -358,6 +364,7 @@ impl Recorder3 {
                 series: self.rim,
                 events: self.events,
                 max_uplift_rim: self.max,
+                regularised_tilt,
             },
         )
     }
@@ -381,13 +388,13 @@ pub struct Wobble {
 }
 
 impl Wobble {
-    /// The wobble of a run's rim series `rim` on a base of radius `radius` (m).
-    pub fn of(rim: &RimSeries, radius: f64) -> Self {
-        let near = super::regularised_tilt(radius);
+    /// The wobble of a run's rim (its series and [`Rim3::regularised_tilt`]).
+    pub fn of(rim: &Rim3) -> Self {
+        let near = rim.regularised_tilt;
         Wobble {
-            travel: contact_travel(rim, WOBBLE_RISE),
+            travel: contact_travel(&rim.series, WOBBLE_RISE),
             regularised_tilt: near,
-            near_level_travel: contact_travel_below(rim, WOBBLE_RISE, near),
+            near_level_travel: contact_travel_below(&rim.series, WOBBLE_RISE, near),
         }
     }
 }

@@ -268,14 +268,14 @@ pub fn max_rim_uplift(body: &Body3, pos: Vector, rot: Rotation) -> (f64, f64) {
 
 /// The tilt (rad) under which a base of radius `radius` (m) rolls on a regularised contact
 /// in one of the 3D engines: Rapier spreads its pivot along the rim's tangent while the arc
-/// within [`scene::PATCH_DEPTH`] of the ground is longer than
+/// within `patch_depth` (m; [`scene::PATCH_DEPTH`] by default) of the ground is longer than
 /// [`scene::MIN_PATCH_HALF_WIDTH`] either side (`sin(tilt) < 2 R d / w^2`), and the direct
 /// integration rocks on a hinge while the far rim is under [`ode::ROLL_RISE`]
-/// (`sin(tilt) < rise / 2R`). The paper's tank (R = 25.6 m): 0.15 rad, every tilt it reaches;
-/// the Housner block as a drum (R = 0.5 m): 3.0e-3 rad. Below it the rolling under two
+/// (`sin(tilt) < rise / 2R`). At the default depth, the paper's tank (R = 25.6 m): 0.15 rad,
+/// every tilt it reaches; the Housner block as a drum (R = 0.5 m): 3.0e-3 rad. Below it the rolling under two
 /// components depends on those contact models, which the validation does not cross-check.
-pub fn regularised_tilt(radius: f64) -> f64 {
-    let patch = 2.0 * radius * scene::PATCH_DEPTH / scene::MIN_PATCH_HALF_WIDTH.powi(2);
+pub fn regularised_tilt(radius: f64, patch_depth: f64) -> f64 {
+    let patch = 2.0 * radius * patch_depth / scene::MIN_PATCH_HALF_WIDTH.powi(2);
     let hinge = ode::ROLL_RISE / (2.0 * radius);
     patch.max(hinge).min(1.0).asin()
 }

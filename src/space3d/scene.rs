@@ -213,6 +213,8 @@ pub struct Scene3 {
     /// The next step starts its contacts cold (no warm start): after a landing, whose
     /// step's impulses the manifold still holds for the old contact.
     cold_start: bool,
+    /// The pivot patch's depth, m ([`SimSettings::patch_depth`]).
+    patch_depth: f64,
     /// The back points' normal impulse over the last two flat steps (older, newer), N s.
     back_history: [f64; 2],
     /// When the back points' load reached zero while flat, s.
@@ -262,6 +264,7 @@ impl Scene3 {
             applied: Vector::ZERO,
             landing: None,
             cold_start: false,
+            patch_depth: settings.patch_depth,
             back_history: [0.0; 2],
             unloaded_at: None,
             onset: None,
@@ -462,7 +465,7 @@ impl Scene3 {
     fn patch_half_angle(&self, rot: Rotation) -> f64 {
         let b3 = &self.body3;
         let cap = PIVOT_HALF_WIDTH.min(0.05 * b3.radius) / b3.radius;
-        let depth = PATCH_DEPTH;
+        let depth = self.patch_depth;
         let rise = b3.radius * super::tilt(rot).0.sin();
         if rise <= 0.0 {
             return cap;
@@ -909,7 +912,8 @@ pub fn run_scene(
             break;
         }
     }
-    let (series, events, rim) = rec.finish("rapier", scene.time());
+    let (series, events, mut rim) = rec.finish("rapier", scene.time());
+    rim.regularised_tilt = super::regularised_tilt(body3.radius, scene.patch_depth);
     Ok(Run3 {
         series,
         events,
