@@ -279,9 +279,16 @@ fn run_3d(
             "3D landings are resolved by the impact law; leave out --impact solver",
         );
     }
-    if s.geometry != sim::ContactGeometry::Cuboid {
-        return unsupported("the 3D body always stands on its circular rim; leave out --geometry");
-    }
+    let block = matches!(model, Model::Block(_));
+    let as_box = match (s.geometry, block) {
+        (sim::ContactGeometry::Cuboid, true) => true,
+        (sim::ContactGeometry::Cuboid | sim::ContactGeometry::Cylinder, _) => false,
+        (sim::ContactGeometry::Hull(_), _) => {
+            return unsupported(
+                "in 3D a block is a box (--geometry cuboid, the default) or a drum of its width (--geometry cylinder), and a tank stands on its circular rim; leave out --geometry hull:N",
+            )
+        }
+    };
     if s.anchored {
         return unsupported("--anchored is a planar option; run it in the plane");
     }
@@ -291,7 +298,17 @@ fn run_3d(
     if opts.init != InitialState::default() {
         return unsupported("a 3D run starts flat at rest; leave out --theta0");
     }
-    let body = Body3::of(&mech)?;
+    let mut body = Body3::of(&mech)?;
+    if as_box {
+        // A uniform box: I_x = M (depth^2 + height^2) / 12 about its CG.
+        let inertia_x = mech.body_mass * (mech.depth.powi(2) + mech.body_height.powi(2)) / 12.0;
+        body = body.boxed(0.5 * mech.depth, inertia_x)?;
+        if opts.engine == Engine::Ode {
+            return unsupported(
+                "the 3D direct integration is for bodies of revolution; run the block as a drum (--geometry cylinder) or the box in Rapier (--engine rapier)",
+            );
+        }
+    }
     let (series, events, rim, steps) = match opts.engine {
         Engine::Rapier => {
             let r = space3d::scene::run(&body, ground, &opts.sim, opts.end, progress)?;

@@ -122,28 +122,117 @@ fn a_turned_uniaxial_run_is_the_run_turned() {
     );
 }
 
-/// The vertical onset rule in 3D: a drum (the Housner block's mass, CG and width as a round
-/// base) under a horizontal sine with a vertical one in phase lifts when
-/// `|x_g''| = (R / H_c) (g + z_V'')`. Measured at the interpolated onset instant, the ratio
+/// The vertical onset rule in 3D: the Housner block as a drum (its mass, CG and width as a
+/// round base) and as a box, under a horizontal sine with a vertical one in phase, lifts when
+/// `|x_g''| = (b / H_c) (g + z_V'')`. Measured at the interpolated onset instant, the ratio
 /// of the two sides; tolerance 2 %, the plane's onset tolerance for Rapier's soft contact
 /// (`validate onset`: the edge unloads within the contact's compliance).
 #[test]
-fn a_drum_lifts_by_the_vertical_onset_rule_in_3d() {
+fn a_block_lifts_by_the_vertical_onset_rule_in_3d() {
+    use tankrock::sim::ContactGeometry;
     let model = common::load("housner-block.toml");
     let mech = run::mechanism(&model, &RunOptions::default()).unwrap();
     let (r, h) = (mech.half_width, mech.body_cg_height);
-    for vertical in [-3.0, 0.0, 3.0] {
-        let ground = GroundMotion::harmonic(4.0, 1.0, 0.0, 1.0)
-            .with_vertical_sine(vertical, None)
+    for (shape, geometry) in [
+        ("drum", ContactGeometry::Cylinder),
+        ("box", ContactGeometry::Cuboid),
+    ] {
+        for vertical in [-3.0, 0.0, 3.0] {
+            let ground = GroundMotion::harmonic(4.0, 1.0, 0.0, 1.0)
+                .with_vertical_sine(vertical, None)
+                .unwrap();
+            let mut opts = RunOptions {
+                space: Space::ThreeD,
+                end: 0.6,
+                ..RunOptions::default()
+            };
+            opts.sim.geometry = geometry;
+            let o = run::run(&model, &ground, &opts, |_| {}).unwrap_or_else(|e| panic!("{e}"));
+            let t = o.events.onset.expect("the block lifts").t;
+            let ratio = ground.accel(t).abs() * h / (r * ground.gravity(mech.g, t));
+            assert!(
+                (ratio - 1.0).abs() < 0.02,
+                "{shape}, vertical {vertical} m/s^2: |a_h| H_c / (b (g + a_v)) = {ratio} at the onset {t} s"
+            );
+        }
+    }
+}
+
+/// A block as a box (`--space 3d`, the default geometry of a block; Rapier): a 1 m x 4 m x
+/// 2 m box lifts when the push's resultant leaves its base, `|a_h| = g / (H_c max(|cos phi|
+/// / b, |sin phi| / d))` (b = 0.5, d = 1 m), at azimuths where it rocks on the long edge
+/// (0, 45 degrees), the short one (75, 90) and the corner (atan(d / b) = 63.4 degrees);
+/// tolerance 2 % (the plane's, for the soft contact). Pushed along its depth (a 6 m/s^2 sine
+/// of 1 s held for the 4 s) it is the planar block 2 m wide turned by 90 degrees: landings
+/// within 1 ms, largest uplift within 1 % (the issue's). A box that took its corners for a round rim, or the onset from the wrong edge,
+/// is off by the ratio of the two reaches, 2.
+#[test]
+fn a_box_rocks_on_the_edge_its_push_leaves_through() {
+    use tankrock::model::BlockModel;
+    let block = |width: f64, depth: f64| {
+        Model::Block(BlockModel {
+            name: "box".into(),
+            g: 9.81,
+            width,
+            height: 4.0,
+            depth,
+            density: 2000.0,
+        })
+    };
+    let boxed = block(1.0, 2.0);
+    let (b, d, h) = (0.5f64, 1.0f64, 2.0f64);
+    for deg in [0.0f64, 45.0, (d / b).atan().to_degrees(), 75.0, 90.0] {
+        let phi = deg.to_radians();
+        let ground = GroundMotion::harmonic(9.0, 1.0, 0.0, 1.0)
+            .with_azimuth(phi)
             .unwrap();
-        let o = run(&model, &ground, Space::ThreeD, 0.6);
-        let t = o.events.onset.expect("the drum lifts").t;
-        let ratio = ground.accel(t).abs() * h / (r * ground.gravity(mech.g, t));
+        let o = run(&boxed, &ground, Space::ThreeD, 0.6);
+        let rim = o.rim.as_ref().unwrap();
+        let onset = rim.events.first().expect("the box lifts");
+        let (ax, ay) = ground.accel_xy(onset.t);
+        let reach = 1.0 / (phi.cos().abs() / b).max(phi.sin().abs() / d);
+        let ratio = ax.hypot(ay) * h / (reach * 9.81);
         assert!(
             (ratio - 1.0).abs() < 0.02,
-            "vertical {vertical} m/s^2: |a_h| H_c / (R (g + a_v)) = {ratio} at the onset {t} s"
+            "push at {deg} deg: |a_h| H_c / (g reach) = {ratio} at the onset {} s",
+            onset.t
         );
     }
+    let sine = GroundMotion::harmonic(6.0, 1.0, 0.0, 4.0);
+    let along_depth = run(
+        &boxed,
+        &sine.clone().with_azimuth(90f64.to_radians()).unwrap(),
+        Space::ThreeD,
+        4.0,
+    );
+    let plane = run(&block(2.0, 1.0), &sine, Space::Plane, 4.0);
+    let (lp, lb) = (
+        landing_times(&plane),
+        along_depth
+            .rim
+            .as_ref()
+            .unwrap()
+            .events
+            .iter()
+            .filter(|e| e.kind == tankrock::space3d::RimEventKind::Landing)
+            .map(|e| e.t)
+            .collect::<Vec<_>>(),
+    );
+    assert!(!lp.is_empty(), "the planar block must rock and land");
+    assert_eq!(lp.len(), lb.len(), "landings: box {lb:?} vs plane {lp:?}");
+    for (k, (x, y)) in lp.iter().zip(&lb).enumerate() {
+        assert!(
+            (x - y).abs() < 1e-3,
+            "landing {k}: box {y:.5} s vs plane {x:.5} s"
+        );
+    }
+    println!("box along its depth vs the planar block 2 m wide: landings {lb:?} vs {lp:?}");
+    let up_plane = peak(&plane.series.uplift_left).max(peak(&plane.series.uplift_right));
+    let up_box = along_depth.rim.as_ref().unwrap().max_uplift_rim.value;
+    assert!(
+        (up_box / up_plane - 1.0).abs() < 1e-2,
+        "largest uplift: box {up_box} m vs plane {up_plane} m"
+    );
 }
 
 /// What 3D does not take says so: the 2DOF model's riding slider, the paper's (planar)
@@ -182,10 +271,19 @@ fn three_d_refuses_what_it_does_not_model() {
             common::load("lng-51m.toml"),
             {
                 let mut o = RunOptions::default();
-                o.sim.geometry = tankrock::sim::ContactGeometry::Cylinder;
+                o.sim.geometry = tankrock::sim::ContactGeometry::Hull(6);
                 o
             },
-            "circular rim",
+            "hull",
+        ),
+        (
+            "a box in the integration",
+            common::load("housner-block.toml"),
+            RunOptions {
+                engine: Engine::Ode,
+                ..RunOptions::default()
+            },
+            "bodies of revolution",
         ),
     ];
     for (name, model, opts, says) in cases {

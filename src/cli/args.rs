@@ -233,7 +233,8 @@ pub struct EngineArgs {
     #[arg(long, value_name = "M")]
     pub patch_depth: Option<f64>,
     /// Contact geometry of the base: cuboid, cylinder or hull:N (an N-gon prism). Default
-    /// cuboid.
+    /// cuboid. With --space 3d a block is a box (cuboid) or a drum of its width (cylinder),
+    /// and a tank always stands on its circular rim.
     #[arg(long, value_name = "GEOMETRY")]
     pub geometry: Option<String>,
     /// Coulomb friction coefficient of the contact. Default 10, which mirrors the paper's FE

@@ -475,7 +475,7 @@ fn human_summary(
     let mut s = String::new();
     let w = &mut s;
     let _ = writeln!(w, "{} ({})", out.mechanism.name, path.display());
-    write_engine(w, opts);
+    write_engine(w, opts, out);
     write_mechanism(w, model, ground, &out.mechanism);
     write_events(w, opts, out);
     write_rim(w, out);
@@ -545,14 +545,20 @@ fn write_rim(w: &mut String, out: &Outcome) {
 }
 
 /// The engine and its settings, one line.
-fn write_engine(w: &mut String, opts: &RunOptions) {
+fn write_engine(w: &mut String, opts: &RunOptions, out: &Outcome) {
     match opts.engine {
         Engine::Rapier if opts.space == crate::run::Space::ThreeD => {
             let si = &opts.sim;
+            let on = match out.rim.as_ref().map(|r| r.base) {
+                Some(crate::space3d::Base::Rect { .. }) => {
+                    "a box on its four base corners".to_string()
+                }
+                _ => format!("the circular rim, pivot patch {} m deep", si.patch_depth),
+            };
             let _ = writeln!(
                 w,
-                "engine: rapier3d-f64 in 3D (six degrees of freedom on the circular rim), dt {} s, contact {} Hz zeta {}, pivot patch {} m deep, friction {}, restitution {}, landings by the impact law",
-                si.dt, si.contact_hz, si.contact_damping, si.patch_depth, si.friction, si.restitution
+                "engine: rapier3d-f64 in 3D (six degrees of freedom, {on}), dt {} s, contact {} Hz zeta {}, friction {}, restitution {}, landings by the impact law",
+                si.dt, si.contact_hz, si.contact_damping, si.friction, si.restitution
             );
         }
         Engine::Rapier => {

@@ -757,6 +757,41 @@ fn log_rim_series(
     series(rec, "rim/max_uplift", t, up)
 }
 
+/// The base's outline for [`log_world3d`]: [`RIM3D_POINTS`] points `(azimuth, reach from the
+/// centre, lift as a share of the largest)` for a body leaning onto azimuth `lean` (the lift
+/// grows with the distance behind the pivot's line: on a circle `(1 - cos(phi - lean)) / 2`).
+fn outline_points(base: crate::space3d::Base, radius: f64, lean: f64) -> Vec<(f64, f64, f64)> {
+    let points = (0..RIM3D_POINTS).map(|j| std::f64::consts::TAU * j as f64 / RIM3D_POINTS as f64);
+    match base {
+        crate::space3d::Base::Round => points
+            .map(|phi| (phi, radius, 0.5 * (1.0 - (phi - lean).cos())))
+            .collect(),
+        crate::space3d::Base::Rect { half_depth } => {
+            let reach = |phi: f64| {
+                let (s, c) = phi.sin_cos();
+                let along = |half: f64, x: f64| {
+                    if x == 0.0 {
+                        f64::INFINITY
+                    } else {
+                        half / x.abs()
+                    }
+                };
+                along(radius, c).min(along(half_depth, s))
+            };
+            let ahead: Vec<(f64, f64, f64)> = points
+                .map(|phi| (phi, reach(phi), reach(phi) * (phi - lean).cos()))
+                .collect();
+            // The pivot's line lies at the corner furthest along the lean, the top at the
+            // opposite corner (the outline is symmetric about its centre).
+            let hi = radius * lean.cos().abs() + half_depth * lean.sin().abs();
+            ahead
+                .into_iter()
+                .map(|(phi, r, s)| (phi, r, ((hi - s) / (2.0 * hi)).clamp(0.0, 1.0)))
+                .collect()
+        }
+    }
+}
+
 /// `world3d/`: the rim as points coloured by their lift (green on the ground, red lifted),
 /// lifted `k` times, the centre line leaning with the tilt `k` times, the contact point and
 /// its path on the ground, at the samples `idx`.
@@ -783,12 +818,12 @@ fn log_world3d(
         let (lean, d) = (r.tilt_azimuth[i], r.max_uplift[i].max(0.0));
         let mut pos = Vec::with_capacity(RIM3D_POINTS);
         let mut col = Vec::with_capacity(RIM3D_POINTS);
-        for j in 0..RIM3D_POINTS {
-            let phi = std::f64::consts::TAU * j as f64 / RIM3D_POINTS as f64;
-            let h = 0.5 * d * (1.0 - (phi - lean).cos());
+        let outline = outline_points(rim.base, radius, lean);
+        for (phi, reach, lift) in outline {
+            let h = d * lift;
             pos.push([
-                (radius * phi.cos()) as f32,
-                (radius * phi.sin()) as f32,
+                (reach * phi.cos()) as f32,
+                (reach * phi.sin()) as f32,
                 (k * h) as f32,
             ]);
             col.push(if h > 1e-4 { RED } else { GREEN });

@@ -134,6 +134,9 @@ pub struct Rim3 {
     /// The tilt under which the run's rolling is the engines' near-level contact model's
     /// ([`super::regularised_tilt`] of the base and the run's pivot patch), rad.
     pub regularised_tilt: f64,
+    /// The body's base (round or a box's rectangle), for drawing it.
+    #[serde(skip)]
+    pub base: super::Base,
 }
 
 /// Builds a 3D run's series and events from its engine's states and impacts.
@@ -353,7 +356,13 @@ impl Recorder3 {
     /// (its [`Rim3::regularised_tilt`] at the default pivot patch; a run with another sets
     /// its own).
     pub fn finish(self, engine: &'static str, t_end: f64) -> (Series, Events, Rim3) {
-        let regularised_tilt = super::regularised_tilt(self.body.radius, super::scene::PATCH_DEPTH);
+        let regularised_tilt = match self.body.base {
+            super::Base::Round => {
+                super::regularised_tilt(self.body.radius, super::scene::PATCH_DEPTH)
+            }
+            // A box stands on its exact corners: nothing regularises its contact.
+            super::Base::Rect { .. } => 0.0,
+        };
         let mut series = self.series;
         series.hold_first_rates();
         (
@@ -365,6 +374,7 @@ impl Recorder3 {
                 events: self.events,
                 max_uplift_rim: self.max,
                 regularised_tilt,
+                base: self.body.base,
             },
         )
     }

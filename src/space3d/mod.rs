@@ -8,7 +8,10 @@
 //!   planar `body_inertia`), inertia `I_a` about the centre line
 //!   ([`crate::mechanism::Mechanism::axial_inertia`]), base radius `R` (the planar half
 //!   width). The parts that feel the ground (`M_e` at `H_e`) and the pivot load keep their
-//!   planar meaning.
+//!   planar meaning. A block may instead be a box ([`Base::Rect`], [`Body3::boxed`]): its
+//!   base a rectangle, its inertia the box's about each of its axes, its contact at its four
+//!   corners; only the Rapier scene models it (the direct integration is for bodies of
+//!   revolution).
 //! - Each horizontal oscillator (the bulging mass, the sloshing mass) is a two-dimensional
 //!   horizontal oscillator: it moves horizontally only, has no weight, and its spring ties it
 //!   to the centre line at its height, the same stiffness in every horizontal direction.
@@ -75,12 +78,29 @@ pub struct Osc2 {
     pub damping: f64,
 }
 
-/// The body of revolution of a 3D run (module docs). SI units; heights from the base.
+/// The shape of a 3D body's base.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Base {
+    /// A circle of radius [`Body3::radius`]: a body of revolution (a tank, a block as a drum).
+    Round,
+    /// A rectangle (a block as a box): half-width [`Body3::radius`] along the body's `x` (the
+    /// excitation axis at azimuth 0), `half_depth` (m) along its `z`. Its contact is at its
+    /// four corners; only the Rapier scene models it.
+    Rect {
+        /// Half the base's extent along the body's `z`, m.
+        half_depth: f64,
+    },
+}
+
+/// The body of a 3D run (module docs): a body of revolution, or a box ([`Base`]). SI units;
+/// heights from the base.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Body3 {
     /// Gravitational acceleration, m/s^2.
     pub g: f64,
-    /// Base radius `R`, m.
+    /// The base's shape.
+    pub base: Base,
+    /// Base radius `R` (a box: half its width along the body's `x`), m.
     pub radius: f64,
     /// Height of the body (drawing, collider), m.
     pub height: f64,
@@ -88,8 +108,12 @@ pub struct Body3 {
     pub mass: f64,
     /// CG height `H_c`, m.
     pub cg_height: f64,
-    /// Moment of inertia about a horizontal axis through the CG, kg m^2.
+    /// Moment of inertia about a horizontal axis through the CG (a box: about its `z`, the
+    /// planar body's axis), kg m^2.
     pub inertia_transverse: f64,
+    /// Moment of inertia about the body's `x` axis through the CG, kg m^2: equal to
+    /// `inertia_transverse` for a body of revolution.
+    pub inertia_x: f64,
     /// Moment of inertia about the centre line, kg m^2.
     pub inertia_axial: f64,
     /// Mass of the parts that feel the ground `M_e`, kg, and the height of their CG, m.
@@ -137,11 +161,13 @@ impl Body3 {
         }
         Ok(Body3 {
             g: mech.g,
+            base: Base::Round,
             radius: mech.half_width,
             height: mech.body_height,
             mass: mech.body_mass,
             cg_height: mech.body_cg_height,
             inertia_transverse: mech.body_inertia,
+            inertia_x: mech.body_inertia,
             inertia_axial: mech.axial_inertia,
             excited_mass: mech.excited_mass,
             excited_cg_height: mech.excited_cg_height,
@@ -150,20 +176,82 @@ impl Body3 {
         })
     }
 
+    /// The same body on a rectangular base ([`Base::Rect`]) of half-depth `half_depth` (m)
+    /// along its `z`, with `inertia_x` (kg m^2) about its `x` axis: a block as a box. Errors
+    /// for a half-depth or inertia that is not positive.
+    pub fn boxed(mut self, half_depth: f64, inertia_x: f64) -> Result<Self, Space3Error> {
+        for (name, v) in [("half-depth", half_depth), ("inertia about x", inertia_x)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Space3Error::Unsupported(format!(
+                    "the box's {name} must be positive, got {v}"
+                )));
+            }
+        }
+        self.base = Base::Rect { half_depth };
+        self.inertia_x = inertia_x;
+        Ok(self)
+    }
+
+    /// A box's four base corners, body frame relative to the CG, each with its material
+    /// azimuth (rad); `None` for a round base.
+    pub fn corners(&self) -> Option<[(f64, Vector); 4]> {
+        let Base::Rect { half_depth: d } = self.base else {
+            return None;
+        };
+        let (b, h) = (self.radius, -self.cg_height);
+        Some([(b, d), (-b, d), (-b, -d), (b, -d)].map(|(x, z)| {
+            let v = Vector::new(x, h, z);
+            (azimuth_of(v), v)
+        }))
+    }
+
     /// A body-frame point on the centre line at height `h` above the base, relative to the CG.
     pub fn on_axis(&self, h: f64) -> Vector {
         Vector::new(0.0, h - self.cg_height, 0.0)
     }
 
-    /// The body-frame rim point at material azimuth `beta` (rad), relative to the CG.
+    /// The body-frame rim point at material azimuth `beta` (rad), relative to the CG: on the
+    /// circle, or where the ray at `beta` from the centre meets a box's outline.
     pub fn rim_local(&self, beta: f64) -> Vector {
         let (s, c) = beta.sin_cos();
-        Vector::new(self.radius * c, -self.cg_height, -self.radius * s)
+        let reach = match self.base {
+            Base::Round => self.radius,
+            Base::Rect { half_depth } => {
+                let along = |half: f64, cos: f64| {
+                    if cos == 0.0 {
+                        f64::INFINITY
+                    } else {
+                        half / cos.abs()
+                    }
+                };
+                along(self.radius, c).min(along(half_depth, s))
+            }
+        };
+        Vector::new(reach * c, -self.cg_height, -reach * s)
     }
 
     /// The inverse of the body's inertia tensor about its CG in world axes, for the body
     /// turned by `rot` (kg^-1 m^-2).
     pub fn inverse_inertia_world(&self, rot: Rotation) -> [[f64; 3]; 3] {
+        if let Base::Rect { .. } = self.base {
+            // R diag(1/I_x, 1/I_a, 1/I_t) R^T.
+            let inv = [
+                1.0 / self.inertia_x,
+                1.0 / self.inertia_axial,
+                1.0 / self.inertia_transverse,
+            ];
+            let axes = [rot * Vector::X, rot * Vector::Y, rot * Vector::Z];
+            let mut m = [[0.0; 3]; 3];
+            for (k, a) in axes.iter().enumerate() {
+                let a = [a.x, a.y, a.z];
+                for (i, row) in m.iter_mut().enumerate() {
+                    for (j, v) in row.iter_mut().enumerate() {
+                        *v += inv[k] * a[i] * a[j];
+                    }
+                }
+            }
+            return m;
+        }
         let axis = rot * Vector::Y;
         let (it, ia) = (1.0 / self.inertia_transverse, 1.0 / self.inertia_axial);
         // I^-1 = (1/I_t) (1 - a a^T) + (1/I_a) a a^T.
@@ -180,6 +268,15 @@ impl Body3 {
 
     /// The body's inertia tensor about its CG in world axes applied to `w` (N m s).
     pub fn inertia_world_times(&self, rot: Rotation, w: Vector) -> Vector {
+        if let Base::Rect { .. } = self.base {
+            let local = rot.inverse() * w;
+            return rot
+                * Vector::new(
+                    local.x * self.inertia_x,
+                    local.y * self.inertia_axial,
+                    local.z * self.inertia_transverse,
+                );
+        }
         let axis = rot * Vector::Y;
         let along = axis * axis.dot(w);
         (w - along) * self.inertia_transverse + along * self.inertia_axial
@@ -243,6 +340,13 @@ pub fn lowest_rim(body: &Body3, pos: Vector, rot: Rotation) -> Option<(f64, Vect
     let down = rot.inverse() * Vector::new(0.0, -1.0, 0.0);
     if down.x.hypot(down.z) < 1e-15 {
         return None;
+    }
+    if let Some(corners) = body.corners() {
+        // A box: its lowest corner.
+        return corners
+            .iter()
+            .map(|&(beta, local)| (beta, pos + rot * local))
+            .min_by(|a, b| a.1.y.total_cmp(&b.1.y));
     }
     let beta = azimuth_of(down);
     Some((beta, pos + rot * body.rim_local(beta)))
@@ -311,11 +415,13 @@ mod tests {
     fn drum() -> Body3 {
         Body3 {
             g: 9.81,
+            base: Base::Round,
             radius: 1.0,
             height: 4.0,
             mass: 10.0,
             cg_height: 2.0,
             inertia_transverse: 10.0 * (3.0 + 16.0) / 12.0,
+            inertia_x: 10.0 * (3.0 + 16.0) / 12.0,
             inertia_axial: 5.0,
             excited_mass: 10.0,
             excited_cg_height: 2.0,

@@ -42,6 +42,13 @@
 //!
 //! Note: the rolling under two components depends on the pivot patch ([`PATCH_DEPTH`]), not
 //! on the contact's stiffness: README, "Three dimensions".
+//!
+//! # A box
+//! A block as a box ([`super::Base::Rect`]) stands on its four base corners instead: flat, all
+//! four, the edge facing the push first; rocking, the lowest corner and the corners within
+//! the patch's depth of it that do not come down within the step (its edge); a landing is the
+//! same level crossing, resolved by the law between the old pivot and the feature coming down
+//! fastest (an edge's middle, or a corner): `box_landing`.
 
 use rapier3d_f64::prelude::*;
 
@@ -79,6 +86,14 @@ pub const PATCH_DEPTH: f64 = 3e-7;
 /// steady precession at tilt 0.1 lost 15 % of its tilt in four turns on a 1 mm pair, 0.1 %
 /// on one point).
 pub const MIN_PATCH_HALF_WIDTH: f64 = 0.01;
+
+/// A box's corners within this height of its lowest corner stay in its contact while it
+/// rocks (unless they come down on the ground within the step: a landing, for the law), m:
+/// the other corner of the edge it rocks on, which a sideways lean of up to `BOX_REACH / d`
+/// (5e-4 rad on the Housner block) leaves on the ground's soft contact. (At the patch's
+/// 0.3 um the edge fell to one corner on a sideways rotation of 1e-7 rad/s, and the landing
+/// times wandered by 1 ms with the step.)
+pub const BOX_REACH: f64 = 1e-3;
 
 /// Height of the lowest rim point above the ground, m, beyond which an unloaded body is in
 /// the air (the soft contact's rest penetration is 0.3 um).
@@ -202,6 +217,10 @@ pub struct Scene3 {
     warm: Vec<f64>,
     /// The world azimuth the body tips towards when flat, rad.
     tip: f64,
+    /// How many of the flat contact points (the first ones) stay down as the body tips: the
+    /// tip point (one), or a box's edge or corner facing the push (two or one); the others
+    /// are the back points that leave at the onset.
+    tip_count: usize,
     steps: u64,
     t: f64,
     prev_omega: Vector,
@@ -257,6 +276,7 @@ impl Scene3 {
             points: Vec::new(),
             warm: Vec::new(),
             tip: 0.0,
+            tip_count: 1,
             steps: 0,
             t: 0.0,
             prev_omega: Vector::ZERO,
@@ -420,6 +440,9 @@ impl Scene3 {
         let b3 = &self.body3;
         let material = |beta_world: f64| azimuth_of(rot.inverse() * direction(beta_world));
         points.clear();
+        if let Some(corners) = b3.corners() {
+            return self.choose_corners(&corners, push, gravity, pos, rot, points);
+        }
         match self.mode {
             Mode::Flat => {
                 // The ring turns to the tipping direction only once the push is a
@@ -454,6 +477,86 @@ impl Scene3 {
                 lowest
             }
         }
+    }
+
+    /// [`Scene3::choose_contacts`] for a box: flat, its four corners, those facing the push
+    /// first (an edge, or the corner of a diagonal push: [`Scene3::tip_count`] of them);
+    /// pivoting, the lowest corner and the corners within the pivot patch's depth of it (the
+    /// edge it rocks on). Returns where the pivot load acts (the first point).
+    fn choose_corners(
+        &mut self,
+        corners: &[(f64, Vector); 4],
+        push: Vector,
+        gravity: f64,
+        pos: Vector,
+        rot: Rotation,
+        points: &mut Vec<Vector>,
+    ) -> Vector {
+        let b3 = &self.body3;
+        let mut order: Vec<(f64, Vector)> = match self.mode {
+            Mode::Flat => {
+                if push.length() > 1e-3 * gravity * b3.mass * b3.radius {
+                    self.tip = azimuth_of(push);
+                }
+                // The edge the push's resultant leaves the base through (the larger of
+                // |cos| / b and |sin| / d) stays down; the corner facing the push first. A
+                // diagonal push rocks the box on that corner, and the far edge's two
+                // corners leave at the onset either way.
+                let towards = rot.inverse() * direction(self.tip);
+                let half_depth = match b3.base {
+                    super::Base::Rect { half_depth } => half_depth,
+                    super::Base::Round => b3.radius,
+                };
+                let along_x = (towards.x / b3.radius).abs() >= (towards.z / half_depth).abs();
+                let outward = |v: &Vector| {
+                    if along_x {
+                        v.x * towards.x.signum()
+                    } else {
+                        v.z * towards.z.signum()
+                    }
+                };
+                let score = |v: &Vector| v.x * towards.x + v.z * towards.z;
+                let mut order: Vec<(f64, Vector)> = corners
+                    .iter()
+                    .map(|&(_, v)| {
+                        let side = if outward(&v) > 0.0 { 0.0 } else { 1e3 };
+                        (side - score(&v), v)
+                    })
+                    .collect();
+                order.sort_by(|a, b| a.0.total_cmp(&b.0));
+                self.tip_count = 2;
+                order
+            }
+            Mode::Pivot(beta) => {
+                let beta = self.follow_lowest(beta, pos, rot);
+                self.mode = Mode::Pivot(beta);
+                let body = &self.world.bodies[self.body];
+                let (vel, omega) = (body.linvel(), body.angvel());
+                let height = |v: &Vector| (pos + rot * *v).y;
+                let sink = |v: &Vector| (vel + omega.cross(rot * *v)).y;
+                let (low, low_sink) = corners
+                    .iter()
+                    .map(|(_, v)| (height(v), sink(v)))
+                    .fold((f64::INFINITY, 0.0), |m, x| if x.0 < m.0 { x } else { m });
+                // A corner near the ground that comes down on it within the step is a
+                // landing, for the law ([`box_landing`]), not for the soft contact
+                // (measured: the Housner block's landings took omega+/omega- 0.99 for
+                // the law's 0.912 when it was a contact).
+                let depth = self.patch_depth;
+                let dt = self.dt;
+                let mut order: Vec<(f64, Vector)> = corners
+                    .iter()
+                    .map(|&(_, v)| (height(&v) - low, v))
+                    .filter(|o| o.0 <= BOX_REACH && (sink(&o.1) - low_sink) * dt >= -depth)
+                    .collect();
+                order.sort_by(|a, b| a.0.total_cmp(&b.0));
+                order
+            }
+        };
+        for (_, v) in order.drain(..) {
+            points.push(self.about_origin(v));
+        }
+        points[0]
     }
 
     /// Half the angle of rim (rad) the pivot's contact spreads over: the arc of the rim within
@@ -552,7 +655,7 @@ impl Scene3 {
                         .points
                         .iter()
                         .zip(&impulses)
-                        .skip(1)
+                        .skip(self.tip_count)
                         .all(|(p, &i)| i <= 0.0 && pose.transform_point(*p).y > 0.0);
                     if loaded_tip && back_left && super::tilt(rot).0 > LEVEL_TILT {
                         self.mode = Mode::Pivot(beta);
@@ -571,7 +674,7 @@ impl Scene3 {
     /// the last two steps (the plane's rule for an edge that leaves: a soft contact unloads
     /// a point a little before it rises, and the onset is the unloading).
     fn track_back_load(&mut self, impulses: &[f64]) {
-        let back: f64 = impulses.iter().skip(1).sum();
+        let back: f64 = impulses.iter().skip(self.tip_count).sum();
         let [older, newer] = self.back_history;
         if back > 0.0 {
             self.unloaded_at = None;
@@ -635,9 +738,22 @@ impl Scene3 {
         let vy = |r: Vector| omega.cross(r).y;
         let (c, s) = (vy(r0 - centre), vy(r90 - centre));
         // v(beta) = vy(centre) + c cos beta + s sin beta: the minimum at beta = atan2(-s, -c).
-        let beta_b = (-s).atan2(-c);
-        let a = pos + rot * b3.rim_local(pivot);
-        let b = pos + rot * b3.rim_local(beta_b);
+        let (a, b, beta_b) = match b3.corners() {
+            Some(corners) => {
+                // Corners whose approach speeds differ by less than the patch's depth per
+                // step land together (an edge).
+                let together = self.patch_depth / dt;
+                box_landing(&corners, pivot, pos, rot, (vel, omega), together)
+            }
+            None => {
+                let beta_b = (-s).atan2(-c);
+                (
+                    pos + rot * b3.rim_local(pivot),
+                    pos + rot * b3.rim_local(beta_b),
+                    beta_b,
+                )
+            }
+        };
         let rigid = Rigid3 {
             mass: b3.mass,
             inverse_inertia: b3.inverse_inertia_world(rot),
@@ -761,18 +877,91 @@ impl Scene3 {
         })
     }
 
-    /// Has the centre of gravity passed over the pivot? The pivot's world azimuth.
+    /// Has the centre of gravity passed over the pivot? The pivot's world azimuth. (A box's
+    /// pivot is its contact: the midpoint of the edge it rocks on, or its corner.)
     fn overturned(&self) -> Option<f64> {
         let Mode::Pivot(beta) = self.mode else {
             return None;
         };
         let (pos, rot) = self.pose();
         let centre = pos + rot * self.body3.on_axis(0.0);
-        let rim = pos + rot * self.body3.rim_local(beta);
+        let rim = match self.body3.base {
+            super::Base::Round => pos + rot * self.body3.rim_local(beta),
+            super::Base::Rect { .. } => {
+                // The corners within the patch's depth of the lowest: the edge or the corner.
+                let world: Vec<Vector> = self
+                    .body3
+                    .corners()
+                    .into_iter()
+                    .flatten()
+                    .map(|(_, v)| pos + rot * v)
+                    .collect();
+                let low = world.iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
+                let near: Vec<&Vector> = world
+                    .iter()
+                    .filter(|p| p.y - low <= self.patch_depth)
+                    .collect();
+                if near.len() > 2 {
+                    // Still all but level: no edge or corner to fall over yet.
+                    return None;
+                }
+                near.iter().fold(Vector::ZERO, |s, p| s + **p) / near.len() as f64
+            }
+        };
         let out = Vector::new(rim.x - centre.x, 0.0, rim.z - centre.z);
         let cg = Vector::new(pos.x - rim.x, 0.0, pos.z - rim.z);
         (cg.dot(out) > 0.0).then(|| azimuth_of(out))
     }
+}
+
+/// A box's landing at the level instant (CG `pos`, turned by `rot`, velocities `vel`,
+/// `omega`), for [`impact::solve_rigid3`]: the old pivot (the corner at material azimuth
+/// `pivot` and a corner that moves with it, the rocking edge: its midpoint), the landing
+/// feature (the corner approaching fastest and any as fast: an edge's midpoint), and the
+/// landing corner's azimuth. "As fast", "with it": vertical speeds within `together` (m/s)
+/// of each other, so that uniaxial rocking lands on an edge's middle as the plane's block
+/// does (measured: a tolerance of 1e-6 of the speed split the Housner block's landing edge
+/// over a sideways rotation of 1.4e-7 rad/s and landed it corner to corner, kicking it to
+/// omega_x = 8e-3 rad/s).
+fn box_landing(
+    corners: &[(f64, Vector); 4],
+    pivot: f64,
+    pos: Vector,
+    rot: Rotation,
+    (vel, omega): (Vector, Vector),
+    together: f64,
+) -> (Vector, Vector, f64) {
+    let world: Vec<(f64, Vector, f64)> = corners
+        .iter()
+        .map(|&(beta, local)| {
+            let r = rot * local;
+            (beta, pos + r, (vel + omega.cross(r)).y)
+        })
+        .collect();
+    let fastest = world.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
+    let tol = together;
+    let mean = |pick: &dyn Fn(&(f64, Vector, f64)) -> bool| {
+        let chosen: Vec<Vector> = world.iter().filter(|c| pick(c)).map(|c| c.1).collect();
+        chosen.iter().fold(Vector::ZERO, |s, p| s + *p) / chosen.len().max(1) as f64
+    };
+    let at_pivot = world
+        .iter()
+        .min_by(|a, b| {
+            let d = |c: &(f64, Vector, f64)| {
+                ((c.0 - pivot + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                    - std::f64::consts::PI)
+                    .abs()
+            };
+            d(a).total_cmp(&d(b))
+        })
+        .map_or(0.0, |c| c.2);
+    let a = mean(&|c| (c.2 - at_pivot).abs() <= tol);
+    let b = mean(&|c| c.2 <= fastest + tol);
+    let beta_b = world
+        .iter()
+        .find(|c| c.2 <= fastest + tol)
+        .map_or(pivot, |c| c.0);
+    (a, b, beta_b)
 }
 
 /// The explicit spring needs [`crate::sim::STEPS_PER_SPRING_PERIOD`] steps per period of
@@ -823,12 +1012,18 @@ fn insert_body(
             .additional_mass_properties(MassProperties::new(
                 Vector::new(0.0, body3.cg_height, 0.0),
                 body3.mass,
-                Vector::new(it, ia, it),
+                Vector::new(body3.inertia_x, ia, it),
             ))
             .can_sleep(false),
     );
+    let shape = match body3.base {
+        super::Base::Round => ColliderBuilder::cylinder(body3.height / 2.0, body3.radius),
+        super::Base::Rect { half_depth } => {
+            ColliderBuilder::cuboid(body3.radius, body3.height / 2.0, half_depth)
+        }
+    };
     let collider = world.insert_collider(
-        ColliderBuilder::cylinder(body3.height / 2.0, body3.radius)
+        shape
             .translation(Vector::new(0.0, body3.height / 2.0, 0.0))
             .active_hooks(ActiveHooks::MODIFY_SOLVER_CONTACTS)
             .density(0.0)
@@ -913,7 +1108,9 @@ pub fn run_scene(
         }
     }
     let (series, events, mut rim) = rec.finish("rapier", scene.time());
-    rim.regularised_tilt = super::regularised_tilt(body3.radius, scene.patch_depth);
+    if body3.base == super::Base::Round {
+        rim.regularised_tilt = super::regularised_tilt(body3.radius, scene.patch_depth);
+    }
     Ok(Run3 {
         series,
         events,

@@ -145,8 +145,13 @@ pub fn checks(
     ));
     out.extend(circular_onset(tank, s)?);
     out.extend(record_pair_onset(tank, models_dir, s)?);
-    out.extend(vertical_onset(block, s)?);
-    out.push(overturn(block, s)?);
+    // The block as a drum of its width: the body of revolution both 3D engines model.
+    let drum = SimSettings {
+        geometry: crate::sim::ContactGeometry::Cylinder,
+        ..*s
+    };
+    out.extend(vertical_onset(block, &drum)?);
+    out.push(overturn(block, &drum)?);
     let w = free_wobble(
         &crate::space3d::Body3::of(&run::mechanism(block, &RunOptions::default())?)?,
         s,
@@ -162,6 +167,51 @@ pub fn checks(
         1.0,
     ));
     out.extend(forced_wobble(block, models_dir, s)?);
+    out.extend(boxed_block(block, s)?);
+    Ok(out)
+}
+
+/// The block as a box (the default for a block in 3D; Rapier only): along one axis it is
+/// the planar block (a sine of 3 m/s^2, 1 s, two cycles, 6 s: six landings; tolerances the
+/// issue's 1 ms and 1 %; measured 0.4 ms and 1.3e-4), and it lifts when the push's
+/// resultant leaves its base, `|a_h| = g / (H_c max(|cos phi| / b, |sin phi| / d))` at
+/// azimuth `phi` (a 4 m/s^2 sine of 1 s; tolerance the plane's 2 % for the soft contact's
+/// onset; measured 0.06-0.08 % at 0, 30 and 45 degrees, the diagonal's threshold the edge's
+/// times sqrt 2 on the square Housner block).
+fn boxed_block(block: &Model, s: &SimSettings) -> Result<Vec<Check>, RunError> {
+    let mech = run::mechanism(block, &RunOptions::default())?;
+    let sine = GroundMotion::harmonic(3.0, 1.0, 0.0, 2.0);
+    let plane = run_case(block, &sine, Engine::Rapier, Space::Plane, s, 4.0)?;
+    let boxed = run_case(block, &sine, Engine::Rapier, Space::ThreeD, s, 4.0)?;
+    let mut out = agreement(
+        "block as a box, 3 m/s^2 sine to 4 s, Rapier 3D vs Rapier plane",
+        &boxed,
+        &plane,
+        1e-3,
+        1e-2,
+    );
+    let (b, d, h) = (mech.half_width, 0.5 * mech.depth, mech.body_cg_height);
+    for deg in [0.0f64, 30.0, 45.0] {
+        let phi = deg.to_radians();
+        let ground = GroundMotion::harmonic(4.0, 1.0, 0.0, 1.0).with_azimuth(phi)?;
+        let o = run_case(block, &ground, Engine::Rapier, Space::ThreeD, s, 0.6)?;
+        let reach = 1.0 / (phi.cos().abs() / b).max(phi.sin().abs() / d);
+        let ratio = o
+            .rim
+            .as_ref()
+            .and_then(|r| r.events.first())
+            .map_or(f64::NAN, |e| {
+                ground.accel_xy(e.t).0.hypot(ground.accel_xy(e.t).1) * h / (reach * mech.g)
+            });
+        out.push(Check::relative(
+            format!(
+                "block as a box, push at {deg} deg: |a_h| H_c / (g reach) at the onset, Rapier 3D"
+            ),
+            ratio,
+            1.0,
+            2e-2,
+        ));
+    }
     Ok(out)
 }
 
