@@ -227,6 +227,15 @@ fn a_box_rocks_on_the_edge_its_push_leaves_through() {
         );
     }
     println!("box along its depth vs the planar block 2 m wide: landings {lb:?} vs {lp:?}");
+    // It rocks on the long edge: the contact stays at that edge's middle (the lowest corner
+    // alone flips between the edge's two, 53 degrees apart, and once counted 73644 degrees of
+    // travel on an 8 m/s^2 run).
+    let travel = tankrock::space3d::contact_travel(&along_depth.rim.as_ref().unwrap().series, 1e-3);
+    assert!(
+        travel.to_degrees() < 1.0,
+        "the contact travelled {} deg round the base of a box rocking on one edge",
+        travel.to_degrees()
+    );
     let up_plane = peak(&plane.series.uplift_left).max(peak(&plane.series.uplift_right));
     let up_box = along_depth.rim.as_ref().unwrap().max_uplift_rim.value;
     assert!(

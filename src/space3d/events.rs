@@ -289,7 +289,7 @@ impl Recorder3 {
         r.tilt.push(angle);
         r.tilt_azimuth.push(lean);
         r.contact_azimuth.push(match s.contact {
-            Contact3::Pivot(beta) => beta,
+            Contact3::Pivot(beta) => pivot_azimuth(b, s, beta),
             _ => f64::NAN,
         });
         r.max_uplift.push(up);
@@ -380,6 +380,26 @@ impl Recorder3 {
     }
 }
 
+/// The material azimuth of what a pivoting body stands on: the rim point `beta` of a round
+/// base; a box's edge (its middle) or corner, the corners within
+/// [`super::scene::BOX_REACH`] of the lowest (the lowest corner alone would flip between the
+/// two of an edge it rocks on, and count as the contact's travel).
+fn pivot_azimuth(b: &Body3, s: &State3, beta: f64) -> f64 {
+    let Some(corners) = b.corners() else {
+        return beta;
+    };
+    let height = |v: Vector| (s.pos + s.rot * v).y;
+    let low = corners
+        .iter()
+        .map(|&(_, v)| height(v))
+        .fold(f64::INFINITY, f64::min);
+    let mid = corners
+        .iter()
+        .filter(|&&(_, v)| height(v) - low <= super::scene::BOX_REACH)
+        .fold(Vector::ZERO, |m, &(_, v)| m + Vector::new(v.x, 0.0, v.z));
+    azimuth_of(mid)
+}
+
 /// The far rim's rise above which the contact point's travel counts as wobble in
 /// [`Wobble`], m (near the level the lowest point's azimuth is ill-defined and jitters).
 pub const WOBBLE_RISE: f64 = 1e-3;
@@ -435,5 +455,7 @@ fn travel_while(r: &RimSeries, counts: impl Fn(usize) -> bool) -> f64 {
             ((d + PI).rem_euclid(TAU) - PI).abs()
         })
         .filter(|d| *d < FRAC_PI_2)
-        .sum()
+        .sum::<f64>()
+        // An empty sum is -0.0.
+        + 0.0
 }
