@@ -207,6 +207,18 @@ pub struct Rigid3 {
     pub omega: rapier3d_f64::prelude::Vector,
 }
 
+/// `m v` for a 3x3 matrix given by rows.
+pub fn mat_vec(
+    m: &[[f64; 3]; 3],
+    v: rapier3d_f64::prelude::Vector,
+) -> rapier3d_f64::prelude::Vector {
+    rapier3d_f64::prelude::Vector::new(
+        m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
+        m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+        m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
+    )
+}
+
 /// The result of a 3D impact ([`solve_rigid3`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Impact3 {
@@ -314,7 +326,7 @@ fn rigid3_set(
 ) -> Option<Impact3> {
     use rapier3d_f64::prelude::Vector;
     let inv_i = &body.inverse_inertia;
-    let mat = |v: Vector| crate::space3d::mat_vec(inv_i, v);
+    let mat = |v: Vector| mat_vec(inv_i, v);
     // Rows: (point, direction, target).
     let mut rows: Vec<(usize, Vector, f64)> = Vec::new();
     let both = set[0] && set[1];

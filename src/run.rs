@@ -372,7 +372,7 @@ fn check_patch_depth(opts: &RunOptions) -> Result<(), RunError> {
         return arg(format!("must be in (0, 1e-3] m, got {d}"));
     }
     let rapier_3d = opts.space == Space::ThreeD && opts.engine == Engine::Rapier;
-    if d != crate::space3d::scene::PATCH_DEPTH && !rapier_3d {
+    if d != crate::space3d::contact::PATCH_DEPTH && !rapier_3d {
         return arg("is the 3D Rapier scene's pivot patch; use it with --space 3d --engine rapier (the plane's engines stand on two edges, the 3D integration rocks on a hinge near the level)".into());
     }
     Ok(())

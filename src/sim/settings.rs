@@ -88,7 +88,7 @@ pub struct SimSettings {
     pub anchored: bool,
     /// The 3D Rapier scene's pivot patch: the depth below its lowest point to which the
     /// rim's arc carries the pivot's contact, m (default
-    /// [`crate::space3d::scene::PATCH_DEPTH`], 0.3 um). It stands for how flat a real base
+    /// [`crate::space3d::contact::PATCH_DEPTH`], 0.3 um). It stands for how flat a real base
     /// meets its foundation near the level; the rolling under two components depends on it
     /// (README, "Three dimensions"), uniaxial rocking does not. Other engines refuse a value
     /// other than the default.
@@ -125,7 +125,7 @@ impl Default for SimSettings {
             impact: ImpactMode::Law,
             frame: Frame::Ground,
             anchored: false,
-            patch_depth: crate::space3d::scene::PATCH_DEPTH,
+            patch_depth: crate::space3d::contact::PATCH_DEPTH,
         }
     }
 }

@@ -358,7 +358,7 @@ impl Recorder3 {
     pub fn finish(self, engine: &'static str, t_end: f64) -> (Series, Events, Rim3) {
         let regularised_tilt = match self.body.base {
             super::Base::Round => {
-                super::regularised_tilt(self.body.radius, super::scene::PATCH_DEPTH)
+                super::regularised_tilt(self.body.radius, super::contact::PATCH_DEPTH)
             }
             // A box stands on its exact corners: nothing regularises its contact.
             super::Base::Rect { .. } => 0.0,
@@ -382,7 +382,7 @@ impl Recorder3 {
 
 /// The material azimuth of what a pivoting body stands on: the rim point `beta` of a round
 /// base; a box's edge (its middle) or corner, the corners within
-/// [`super::scene::BOX_REACH`] of the lowest (the lowest corner alone would flip between the
+/// [`super::contact::BOX_REACH`] of the lowest (the lowest corner alone would flip between the
 /// two of an edge it rocks on, and count as the contact's travel).
 fn pivot_azimuth(b: &Body3, s: &State3, beta: f64) -> f64 {
     let Some(corners) = b.corners() else {
@@ -395,7 +395,7 @@ fn pivot_azimuth(b: &Body3, s: &State3, beta: f64) -> f64 {
         .fold(f64::INFINITY, f64::min);
     let mid = corners
         .iter()
-        .filter(|&&(_, v)| height(v) - low <= super::scene::BOX_REACH)
+        .filter(|&&(_, v)| height(v) - low <= super::contact::BOX_REACH)
         .fold(Vector::ZERO, |m, &(_, v)| m + Vector::new(v.x, 0.0, v.z));
     azimuth_of(mid)
 }

@@ -31,9 +31,12 @@
 //! `uplift_left` / `uplift_right` are the lifts of the rim points at 180 and 0 degrees
 //! ([`events::Recorder3`]).
 
+pub mod contact;
 pub mod events;
 pub mod ode;
 pub mod scene;
+
+pub use contact::regularised_tilt;
 
 pub use events::{
     contact_travel, contact_travel_below, Rim3, RimEvent, RimEventKind, RimSeries, Wobble,
@@ -283,14 +286,7 @@ impl Body3 {
     }
 }
 
-/// `m v` for a 3x3 matrix given by rows.
-pub fn mat_vec(m: &[[f64; 3]; 3], v: Vector) -> Vector {
-    Vector::new(
-        m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-        m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-        m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
-    )
-}
+pub use crate::impact::mat_vec;
 
 /// The horizontal direction of azimuth `beta`, `(cos beta, 0, -sin beta)`.
 pub fn direction(beta: f64) -> Vector {
@@ -368,20 +364,6 @@ pub fn max_rim_uplift(body: &Body3, pos: Vector, rot: Rotation) -> (f64, f64) {
         }
         None => (rim_height(body, pos, rot, 0.0), 0.0),
     }
-}
-
-/// The tilt (rad) under which a base of radius `radius` (m) rolls on a regularised contact
-/// in one of the 3D engines: Rapier spreads its pivot along the rim's tangent while the arc
-/// within `patch_depth` (m; [`scene::PATCH_DEPTH`] by default) of the ground is longer than
-/// [`scene::MIN_PATCH_HALF_WIDTH`] either side (`sin(tilt) < 2 R d / w^2`), and the direct
-/// integration rocks on a hinge while the far rim is under [`ode::ROLL_RISE`]
-/// (`sin(tilt) < rise / 2R`). At the default depth, the paper's tank (R = 25.6 m): 0.15 rad,
-/// every tilt it reaches; the Housner block as a drum (R = 0.5 m): 3.0e-3 rad. Below it the rolling under two
-/// components depends on those contact models, which the validation does not cross-check.
-pub fn regularised_tilt(radius: f64, patch_depth: f64) -> f64 {
-    let patch = 2.0 * radius * patch_depth / scene::MIN_PATCH_HALF_WIDTH.powi(2);
-    let hinge = ode::ROLL_RISE / (2.0 * radius);
-    patch.max(hinge).min(1.0).asin()
 }
 
 /// The spin of a steady precession: a body of revolution rolling on its rim with its centre

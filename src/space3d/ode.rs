@@ -161,6 +161,8 @@ use rapier3d_f64::prelude::{Rotation, Vector};
 
 use super::events::{Contact3, Recorder3, State3};
 use super::{azimuth_of, ground_accel, mat_vec, Body3, Rim3, Space3Error};
+
+pub use super::contact::ROLL_RISE;
 use crate::events::Events;
 use crate::excitation::GroundMotion;
 use crate::hybrid::{self, Flow, HybridFailure, HybridSettings, HybridSystem};
@@ -177,11 +179,6 @@ pub const ENGINE: &str = "ode";
 /// Height of the far rim above the ground at which a pivoting body is taken as level (the
 /// landing event), m.
 pub const LEVEL_RISE: f64 = 1e-9;
-
-/// Height of the far rim above the ground below which the base rocks about the rim's tangent
-/// at the contact point (a hinge: the base near the contact point on the ground) instead of
-/// rolling on a point (module docs), m.
-pub const ROLL_RISE: f64 = 1e-3;
 
 /// A stop that advances time by no more than this (s) is a stall; more than
 /// [`hybrid::MAX_STALLS`] in a row end the run.

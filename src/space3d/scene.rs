@@ -59,41 +59,11 @@ use crate::impact::{self, Law, Rigid3};
 use crate::probe::Series;
 use crate::sim::SimSettings;
 
+pub use super::contact::{BOX_REACH, MIN_PATCH_HALF_WIDTH, PATCH_DEPTH, PIVOT_HALF_WIDTH};
+
 /// Tilt below which the base counts as level for the contact, rad (the far rim point is
 /// then within `2 R 1e-9` of the ground: 5e-8 m on the paper's tank).
 const LEVEL_TILT: f64 = 1e-9;
-
-/// Largest half-length of rim, m, over which the pivot's contact is spread (at most 5 % of
-/// the radius): two points either side of the lowest rim point, giving the pivot torsional
-/// friction near the level ([`Scene3`]'s `patch_half_angle`: as long as the arc of the rim
-/// within [`PATCH_DEPTH`] of the ground, which shrinks as the body tilts). The points lie on
-/// the rim's tangent at the lowest point, the line the body rocks about (on the rim itself
-/// they sat 4.9 mm inside it, and the FE protocol's first landing came 0.7 ms late).
-pub const PIVOT_HALF_WIDTH: f64 = 0.5;
-
-/// The depth of the pivot's contact patch, m: the rim within this height of its lowest point
-/// stands on the ground ([`Scene3`]'s `patch_half_angle`). It is the penetration of the
-/// paper's tank into the default soft contact at rest (0.28 um at 1000 Hz), held fixed so
-/// that the patch does not change with the contact's stiffness. The uniaxial runs do not
-/// depend on it (19.557-19.559 mm and the same 15 landings for 0.01-10 um); the rolling
-/// under two components does: the tank's largest uplift under circular shaking is 57 / 66 /
-/// 73 / 127 / 146 mm for 0.01 / 0.1 / 0.3 / 1 / 10 um (and 69.5-73.5 mm for a contact of
-/// 500-2000 Hz at 0.3 um), which is what a rolling round base's contact model decides.
-pub const PATCH_DEPTH: f64 = 3e-7;
-
-/// A pivot patch shorter than this half-length, m, is one point: two points a few
-/// millimetres apart resist the spin of a rolling body as if locked (measured: a drum's
-/// steady precession at tilt 0.1 lost 15 % of its tilt in four turns on a 1 mm pair, 0.1 %
-/// on one point).
-pub const MIN_PATCH_HALF_WIDTH: f64 = 0.01;
-
-/// A box's corners within this height of its lowest corner stay in its contact while it
-/// rocks (unless they come down on the ground within the step: a landing, for the law), m:
-/// the other corner of the edge it rocks on, which a sideways lean of up to `BOX_REACH / d`
-/// (5e-4 rad on the Housner block) leaves on the ground's soft contact. (At the patch's
-/// 0.3 um the edge fell to one corner on a sideways rotation of 1e-7 rad/s, and the landing
-/// times wandered by 1 ms with the step.)
-pub const BOX_REACH: f64 = 1e-3;
 
 /// Height of the lowest rim point above the ground, m, beyond which an unloaded body is in
 /// the air (the soft contact's rest penetration is 0.3 um).
@@ -582,7 +552,7 @@ impl Scene3 {
     /// Note: rolling near the level is singular (the lowest point's azimuth turns by
     /// `phi / theta` for a sideways tilt `phi` at a tilt `theta`). The 3D direct integration
     /// rocks on a hinge about the rim's tangent while the far rim is below
-    /// [`super::ode::ROLL_RISE`] (1 mm); here the pair of pivot points ([`PIVOT_HALF_WIDTH`])
+    /// [`super::contact::ROLL_RISE`] (1 mm); here the pair of pivot points ([`PIVOT_HALF_WIDTH`])
     /// resists the sideways roll and the spin instead. Holding the pivot away from the lowest
     /// point here would let the lowest point sink through the ground (measured: 7 landings
     /// became 132 on the FE protocol).
