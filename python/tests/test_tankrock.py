@@ -145,6 +145,26 @@ def test_a_3d_run_has_its_rim():
         tankrock.simulate(MODEL, protocol="fe", space="3d", engine="paper", end=1)
 
 
+def test_a_block_in_3d_is_a_box_unless_asked_for_a_drum():
+    """A block in 3D stands on its corners by default and lifts at the box's threshold, the
+    same as the plane's block along one axis (b / H_c = 0.25 for the Housner block: a 3 m/s^2
+    sine of 1 s lifts it at the same instant in both, within the soft contact's 1 ms); the 3D
+    integration refuses the box and takes the drum; the pivot patch is the 3D Rapier scene's
+    alone."""
+    block = "models/housner-block.toml"
+    sine = dict(amplitude=3.0, period=1.0, duration=2.0, end=1.0)
+    plane = tankrock.simulate(block, **sine)
+    box = tankrock.simulate(block, space="3d", **sine)
+    assert box.onset["t"] == pytest.approx(plane.onset["t"], abs=1e-3)
+    assert box.summary["rim"]["max_uplift_rim"]["value"] > 0
+    with pytest.raises(tankrock.TankrockError, match="bodies of revolution"):
+        tankrock.simulate(block, space="3d", engine="ode", **sine)
+    drum = tankrock.simulate(block, space="3d", engine="ode", geometry="cylinder", **sine)
+    assert drum.onset["t"] == pytest.approx(plane.onset["t"], abs=1e-3)
+    with pytest.raises(tankrock.TankrockError, match="--patch-depth"):
+        tankrock.simulate(block, patch_depth=1e-6, **sine)
+
+
 def test_errors_are_exceptions_with_the_cli_message():
     with pytest.raises(tankrock.TankrockError, match="missing-model.toml"):
         tankrock.simulate("missing-model.toml")

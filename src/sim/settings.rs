@@ -55,7 +55,7 @@ pub enum Frame {
 pub struct SimSettings {
     /// Time step, s. The default 1e-4 s: `validate all` and every test hold there, and up to
     /// 1.25e-4 s; at 1.5e-4 and 1.75e-4 s the 3D rolling from a wobble exceeds its
-    /// tolerances (a first-order step error; at 1.5e-4 s also the box's worst landing), at
+    /// tolerances (a first-order step error), and the box's worst landing its 1 ms, at
     /// 2e-4 s also the tank's e = 0.7 rebound train (`tests/README.md`, "Speed" and "Longer
     /// steps").
     pub dt: f64,

@@ -37,8 +37,9 @@
 //! the tilt passing back through level within a world step: the body is put back on its
 //! path to the interpolated level instant, [`crate::impact::solve_rigid3`] is applied there
 //! at the old pivot and at the rim point that approaches the ground fastest, and the rest of
-//! the step is a drift with the velocities after the impact (the plane resolves its landings
-//! within the step the same way, with the step's mean acceleration).
+//! the step is a drift with the velocities after the impact, whose missing forces the next
+//! step's velocity change makes up (the plane resolves its landings within the step the same
+//! way, with the step's mean acceleration and the accelerations after the impact).
 //!
 //! Note: the rolling under two components depends on the pivot patch ([`PATCH_DEPTH`]), not
 //! on the contact's stiffness: README, "Three dimensions".
@@ -202,6 +203,9 @@ pub struct Scene3 {
     /// The next step starts its contacts cold (no warm start): after a landing, whose
     /// step's impulses the manifold still holds for the old contact.
     cold_start: bool,
+    /// After a landing: the share of that step (`1 - tau`) that drifted without forces after
+    /// the impact, made up from the next step's velocity change.
+    rest_share: Option<f64>,
     /// The pivot patch's depth, m ([`SimSettings::patch_depth`]).
     patch_depth: f64,
     /// The back points' normal impulse over the last two flat steps (older, newer), N s.
@@ -254,6 +258,7 @@ impl Scene3 {
             applied: Vector::ZERO,
             landing: None,
             cold_start: false,
+            rest_share: None,
             patch_depth: settings.patch_depth,
             back_history: [0.0; 2],
             unloaded_at: None,
@@ -575,6 +580,10 @@ impl Scene3 {
         let dt = self.dt;
         self.push();
         let start = *self.world.bodies[self.body].position();
+        let start_velocity = {
+            let b = &self.world.bodies[self.body];
+            (b.linvel(), b.angvel())
+        };
         let lean_before = match self.mode {
             Mode::Pivot(beta) => Some((beta, self.lean_onto(beta))),
             Mode::Flat => None,
@@ -595,6 +604,14 @@ impl Scene3 {
         }
         self.world.step_with_events(&hooks, &());
         self.world.integration_parameters.warmstart_coefficient = warm_coefficient;
+        if let Some(share) = self.rest_share.take() {
+            // The landing step drifted its last `share` without forces: this step's velocity
+            // change (the motion after the impact) stands in for that part.
+            let body = &mut self.world.bodies[self.body];
+            let (v, w) = (body.linvel(), body.angvel());
+            body.set_linvel(v + (v - start_velocity.0) * share, true);
+            body.set_angvel(w + (w - start_velocity.1) * share, true);
+        }
         self.points = hooks.points;
         self.steps += 1;
         let t0 = self.t;
@@ -690,8 +707,12 @@ impl Scene3 {
     /// at the step's start; symplectic Euler drifts with the end-of-step velocities), the
     /// impact law is applied there at the old pivot (material azimuth `pivot`) and at the rim
     /// point approaching fastest, and the rest of the step is a drift with the velocities
-    /// after the impact. The landing point then starts on the ground, not a step's
-    /// overshoot below it (which the soft contact would push out as a spurious rebound).
+    /// after the impact; the next step's velocity change is then stretched by that drift's
+    /// share of a step (`rest_share`: the forces after the impact over the drift, measured
+    /// on the Housner block as a box: the sixth landing of a rocking train 0.69 ms from the
+    /// plane at dt 1e-4 s, 1.46 ms without). The landing point then starts on the ground,
+    /// not a step's overshoot below it (which the soft contact would push out as a
+    /// spurious rebound).
     fn land(&mut self, pivot: f64, tau: f64, start: Pose, t_contact: f64) {
         let b3 = self.body3.clone();
         let dt = self.dt;
@@ -759,6 +780,7 @@ impl Scene3 {
         body.set_angvel(w1, true);
         self.landing = Some((t_contact, b, omega, w1));
         self.cold_start = true;
+        self.rest_share = Some(1.0 - tau);
     }
 
     /// The state at the end of the step.

@@ -173,7 +173,9 @@ pub fn checks(
 
 /// The block as a box (the default for a block in 3D; Rapier only): along one axis it is
 /// the planar block (a sine of 3 m/s^2, 1 s, two cycles, 6 s: six landings; tolerances the
-/// issue's 1 ms and 1 %; measured 0.4 ms and 1.3e-4), and it lifts when the push's
+/// issue's 1 ms and 1 %; measured 0.69 ms and 2e-5 at dt 1e-4 s, 0.10 ms at 5e-5, 0.32 ms
+/// at 1.25e-4; the plane is within 0.16 ms of the exact integration), and it lifts when the
+/// push's
 /// resultant leaves its base, `|a_h| = g / (H_c max(|cos phi| / b, |sin phi| / d))` at
 /// azimuth `phi` (a 4 m/s^2 sine of 1 s; tolerance the plane's 2 % for the soft contact's
 /// onset; measured 0.06-0.08 % at 0, 30 and 45 degrees, the diagonal's threshold the edge's
@@ -181,10 +183,10 @@ pub fn checks(
 fn boxed_block(block: &Model, s: &SimSettings) -> Result<Vec<Check>, RunError> {
     let mech = run::mechanism(block, &RunOptions::default())?;
     let sine = GroundMotion::harmonic(3.0, 1.0, 0.0, 2.0);
-    let plane = run_case(block, &sine, Engine::Rapier, Space::Plane, s, 4.0)?;
-    let boxed = run_case(block, &sine, Engine::Rapier, Space::ThreeD, s, 4.0)?;
+    let plane = run_case(block, &sine, Engine::Rapier, Space::Plane, s, 6.0)?;
+    let boxed = run_case(block, &sine, Engine::Rapier, Space::ThreeD, s, 6.0)?;
     let mut out = agreement(
-        "block as a box, 3 m/s^2 sine to 4 s, Rapier 3D vs Rapier plane",
+        "block as a box, 3 m/s^2 sine, 6 s, Rapier 3D vs Rapier plane",
         &boxed,
         &plane,
         1e-3,
