@@ -767,17 +767,8 @@ fn outline_points(base: crate::space3d::Base, radius: f64, lean: f64) -> Vec<(f6
             .map(|phi| (phi, radius, 0.5 * (1.0 - (phi - lean).cos())))
             .collect(),
         crate::space3d::Base::Rect { half_depth } => {
-            let reach = |phi: f64| {
-                let (s, c) = phi.sin_cos();
-                let along = |half: f64, x: f64| {
-                    if x == 0.0 {
-                        f64::INFINITY
-                    } else {
-                        half / x.abs()
-                    }
-                };
-                along(radius, c).min(along(half_depth, s))
-            };
+            // The outline's reach depends on |cos| and |sin| only, the same in Rerun's frame.
+            let reach = |phi: f64| base.reach(radius, phi);
             let ahead: Vec<(f64, f64, f64)> = points
                 .map(|phi| (phi, reach(phi), reach(phi) * (phi - lean).cos()))
                 .collect();

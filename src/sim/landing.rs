@@ -108,6 +108,23 @@ pub(super) struct Lifted {
     pub rim: Option<f64>,
 }
 
+/// Puts the solver contact `c` at the body point `on_body` (world) over the ground's top at
+/// height `top` (m): anchors on the body and straight below on the ground, in the pair's
+/// order (`body_first`), and the gap between them as its distance. Both contact hooks (the
+/// plane's round base, [`LiftedEdges`], and the 3D rim, `space3d::scene`) place their points
+/// so.
+pub(crate) fn place_contact(c: &mut SolverContact, body_first: bool, on_body: Vector, top: f64) {
+    let g = Vector::new(on_body.x, top, on_body.z);
+    if body_first {
+        c.anchor1 = on_body;
+        c.anchor2 = g;
+    } else {
+        c.anchor1 = g;
+        c.anchor2 = on_body;
+    }
+    c.dist = on_body.y - top;
+}
+
 /// The contact-modification hook, for every case of the world: drops the solver contacts of
 /// the rim points that are off the ground and not yet landed by the stage; on a round base
 /// ([`super::ContactGeometry::Cylinder`]) moves each solver contact to the rim point of its
@@ -155,16 +172,7 @@ impl PhysicsHooks for LiftedEdges<'_> {
                     let local = pose.inverse_transform_point(on_body);
                     let x = if local.x >= 0.0 { r } else { -r };
                     let p = pose.transform_point(Vector::new(x, 0.0, 0.0));
-                    let top = on_ground.y;
-                    let g = Vector::new(p.x, top, p.z);
-                    if body_first {
-                        c.anchor1 = p;
-                        c.anchor2 = g;
-                    } else {
-                        c.anchor1 = g;
-                        c.anchor2 = p;
-                    }
-                    c.dist = p.y - top;
+                    place_contact(c, body_first, p, on_ground.y);
                 }
             }
         }

@@ -44,6 +44,7 @@
 
 mod contact;
 mod landing;
+pub(crate) use landing::place_contact;
 pub use landing::DEAD_STOP_HOLD_STEPS;
 mod batch;
 mod build;

@@ -385,18 +385,13 @@ impl Recorder3 {
 /// [`super::contact::BOX_REACH`] of the lowest (the lowest corner alone would flip between the
 /// two of an edge it rocks on, and count as the contact's travel).
 fn pivot_azimuth(b: &Body3, s: &State3, beta: f64) -> f64 {
-    let Some(corners) = b.corners() else {
+    if b.corners().is_none() {
         return beta;
-    };
-    let height = |v: Vector| (s.pos + s.rot * v).y;
-    let low = corners
+    }
+    let mid = b
+        .corners_near_lowest(s.pos, s.rot, super::contact::BOX_REACH)
         .iter()
-        .map(|&(_, v)| height(v))
-        .fold(f64::INFINITY, f64::min);
-    let mid = corners
-        .iter()
-        .filter(|&&(_, v)| height(v) - low <= super::contact::BOX_REACH)
-        .fold(Vector::ZERO, |m, &(_, v)| m + Vector::new(v.x, 0.0, v.z));
+        .fold(Vector::ZERO, |m, c| m + Vector::new(c.1.x, 0.0, c.1.z));
     azimuth_of(mid)
 }
 

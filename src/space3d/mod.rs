@@ -95,6 +95,27 @@ pub enum Base {
     },
 }
 
+impl Base {
+    /// How far from the centre the base's outline lies in the direction of material azimuth
+    /// `beta` (rad), for a base of radius (a box: half-width along `x`) `radius`, m.
+    pub fn reach(self, radius: f64, beta: f64) -> f64 {
+        match self {
+            Base::Round => radius,
+            Base::Rect { half_depth } => {
+                let (s, c) = beta.sin_cos();
+                let along = |half: f64, cos: f64| {
+                    if cos == 0.0 {
+                        f64::INFINITY
+                    } else {
+                        half / cos.abs()
+                    }
+                };
+                along(radius, c).min(along(half_depth, s))
+            }
+        }
+    }
+}
+
 /// The body of a 3D run (module docs): a body of revolution, or a box ([`Base`]). SI units;
 /// heights from the base.
 #[derive(Debug, Clone, PartialEq)]
@@ -208,6 +229,31 @@ impl Body3 {
         }))
     }
 
+    /// A box's corners within `reach` (m) of its lowest one, for the body at CG `pos` turned
+    /// by `rot`: each as `(material azimuth, body frame from the CG, height above the lowest)`,
+    /// the lowest first; empty for a round base. What the box stands on while it rocks: its
+    /// edge or its corner (the scene's contact, its overturning test, the contact's azimuth).
+    pub fn corners_near_lowest(
+        &self,
+        pos: Vector,
+        rot: Rotation,
+        reach: f64,
+    ) -> Vec<(f64, Vector, f64)> {
+        let Some(corners) = self.corners() else {
+            return Vec::new();
+        };
+        let height = corners.map(|(_, v)| (pos + rot * v).y);
+        let low = height.iter().copied().fold(f64::INFINITY, f64::min);
+        let mut near: Vec<(f64, Vector, f64)> = corners
+            .iter()
+            .zip(height)
+            .map(|(&(beta, v), h)| (beta, v, h - low))
+            .filter(|c| c.2 <= reach)
+            .collect();
+        near.sort_by(|a, b| a.2.total_cmp(&b.2));
+        near
+    }
+
     /// A body-frame point on the centre line at height `h` above the base, relative to the CG.
     pub fn on_axis(&self, h: f64) -> Vector {
         Vector::new(0.0, h - self.cg_height, 0.0)
@@ -217,19 +263,7 @@ impl Body3 {
     /// circle, or where the ray at `beta` from the centre meets a box's outline.
     pub fn rim_local(&self, beta: f64) -> Vector {
         let (s, c) = beta.sin_cos();
-        let reach = match self.base {
-            Base::Round => self.radius,
-            Base::Rect { half_depth } => {
-                let along = |half: f64, cos: f64| {
-                    if cos == 0.0 {
-                        f64::INFINITY
-                    } else {
-                        half / cos.abs()
-                    }
-                };
-                along(self.radius, c).min(along(half_depth, s))
-            }
-        };
+        let reach = self.base.reach(self.radius, beta);
         Vector::new(reach * c, -self.cg_height, -reach * s)
     }
 

@@ -153,17 +153,9 @@ impl PhysicsHooks for RimContacts {
                 .expect("no more contacts than manifold points");
             used[k] = true;
             let p = pose.transform_point(*local);
-            let g = Vector::new(p.x, 0.0, p.z);
             let mut c = template;
             c.contact_id = [k as _];
-            if body_first {
-                c.anchor1 = p;
-                c.anchor2 = g;
-            } else {
-                c.anchor1 = g;
-                c.anchor2 = p;
-            }
-            c.dist = p.y;
+            crate::sim::place_contact(&mut c, body_first, p, 0.0);
             c.tangent_velocity = Vector::ZERO;
             m.solver_contacts.push(c);
         }
@@ -454,10 +446,10 @@ impl Scene3 {
         }
     }
 
-    /// [`Scene3::choose_contacts`] for a box: flat, its four corners, those facing the push
-    /// first (an edge, or the corner of a diagonal push: [`Scene3::tip_count`] of them);
-    /// pivoting, the lowest corner and the corners within the pivot patch's depth of it (the
-    /// edge it rocks on). Returns where the pivot load acts (the first point).
+    /// [`Scene3::choose_contacts`] for a box: flat, its four corners, the edge facing the push
+    /// first ([`Scene3::tip_count`] of them, the corner facing it leading); pivoting, the
+    /// lowest corner and the corners within [`BOX_REACH`] of it that do not come down within
+    /// the step (the edge it rocks on). Returns where the pivot load acts (the first point).
     fn choose_corners(
         &mut self,
         corners: &[(f64, Vector); 4],
@@ -478,10 +470,8 @@ impl Scene3 {
                 // diagonal push rocks the box on that corner, and the far edge's two
                 // corners leave at the onset either way.
                 let towards = rot.inverse() * direction(self.tip);
-                let half_depth = match b3.base {
-                    super::Base::Rect { half_depth } => half_depth,
-                    super::Base::Round => b3.radius,
-                };
+                // The reach along each axis: the base's outline at azimuths 0 and 90 deg.
+                let half_depth = b3.base.reach(b3.radius, std::f64::consts::FRAC_PI_2);
                 let along_x = (towards.x / b3.radius).abs() >= (towards.z / half_depth).abs();
                 let outward = |v: &Vector| {
                     if along_x {
@@ -507,25 +497,18 @@ impl Scene3 {
                 self.mode = Mode::Pivot(beta);
                 let body = &self.world.bodies[self.body];
                 let (vel, omega) = (body.linvel(), body.angvel());
-                let height = |v: &Vector| (pos + rot * *v).y;
-                let sink = |v: &Vector| (vel + omega.cross(rot * *v)).y;
-                let (low, low_sink) = corners
-                    .iter()
-                    .map(|(_, v)| (height(v), sink(v)))
-                    .fold((f64::INFINITY, 0.0), |m, x| if x.0 < m.0 { x } else { m });
+                let sink = |v: Vector| (vel + omega.cross(rot * v)).y;
+                let near = b3.corners_near_lowest(pos, rot, BOX_REACH);
+                let low_sink = near.first().map_or(0.0, |c| sink(c.1));
                 // A corner near the ground that comes down on it within the step is a
                 // landing, for the law ([`box_landing`]), not for the soft contact
                 // (measured: the Housner block's landings took omega+/omega- 0.99 for
                 // the law's 0.912 when it was a contact).
-                let depth = self.patch_depth;
-                let dt = self.dt;
-                let mut order: Vec<(f64, Vector)> = corners
-                    .iter()
-                    .map(|&(_, v)| (height(&v) - low, v))
-                    .filter(|o| o.0 <= BOX_REACH && (sink(&o.1) - low_sink) * dt >= -depth)
-                    .collect();
-                order.sort_by(|a, b| a.0.total_cmp(&b.0));
-                order
+                let (depth, dt) = (self.patch_depth, self.dt);
+                near.into_iter()
+                    .filter(|c| (sink(c.1) - low_sink) * dt >= -depth)
+                    .map(|(_, v, h)| (h, v))
+                    .collect()
             }
         };
         for (_, v) in order.drain(..) {
@@ -580,10 +563,10 @@ impl Scene3 {
         let dt = self.dt;
         self.push();
         let start = *self.world.bodies[self.body].position();
-        let start_velocity = {
+        let start_velocity = self.rest_share.map(|_| {
             let b = &self.world.bodies[self.body];
             (b.linvel(), b.angvel())
-        };
+        });
         let lean_before = match self.mode {
             Mode::Pivot(beta) => Some((beta, self.lean_onto(beta))),
             Mode::Flat => None,
@@ -604,13 +587,13 @@ impl Scene3 {
         }
         self.world.step_with_events(&hooks, &());
         self.world.integration_parameters.warmstart_coefficient = warm_coefficient;
-        if let Some(share) = self.rest_share.take() {
+        if let (Some(share), Some((v0, w0))) = (self.rest_share.take(), start_velocity) {
             // The landing step drifted its last `share` without forces: this step's velocity
             // change (the motion after the impact) stands in for that part.
             let body = &mut self.world.bodies[self.body];
             let (v, w) = (body.linvel(), body.angvel());
-            body.set_linvel(v + (v - start_velocity.0) * share, true);
-            body.set_angvel(w + (w - start_velocity.1) * share, true);
+            body.set_linvel(v + (v - v0) * share, true);
+            body.set_angvel(w + (w - w0) * share, true);
         }
         self.points = hooks.points;
         self.steps += 1;
@@ -880,24 +863,13 @@ impl Scene3 {
         let rim = match self.body3.base {
             super::Base::Round => pos + rot * self.body3.rim_local(beta),
             super::Base::Rect { .. } => {
-                // The corners within the patch's depth of the lowest: the edge or the corner.
-                let world: Vec<Vector> = self
-                    .body3
-                    .corners()
-                    .into_iter()
-                    .flatten()
-                    .map(|(_, v)| pos + rot * v)
-                    .collect();
-                let low = world.iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
-                let near: Vec<&Vector> = world
-                    .iter()
-                    .filter(|p| p.y - low <= self.patch_depth)
-                    .collect();
+                // What it stands on: its edge (the middle) or its corner.
+                let near = self.body3.corners_near_lowest(pos, rot, BOX_REACH);
                 if near.len() > 2 {
                     // Still all but level: no edge or corner to fall over yet.
                     return None;
                 }
-                near.iter().fold(Vector::ZERO, |s, p| s + **p) / near.len() as f64
+                near.iter().fold(Vector::ZERO, |s, c| s + pos + rot * c.1) / near.len() as f64
             }
         };
         let out = Vector::new(rim.x - centre.x, 0.0, rim.z - centre.z);
@@ -931,7 +903,6 @@ fn box_landing(
         })
         .collect();
     let fastest = world.iter().map(|c| c.2).fold(f64::INFINITY, f64::min);
-    let tol = together;
     let mean = |pick: &dyn Fn(&(f64, Vector, f64)) -> bool| {
         let chosen: Vec<Vector> = world.iter().filter(|c| pick(c)).map(|c| c.1).collect();
         chosen.iter().fold(Vector::ZERO, |s, p| s + *p) / chosen.len().max(1) as f64
@@ -947,11 +918,11 @@ fn box_landing(
             d(a).total_cmp(&d(b))
         })
         .map_or(0.0, |c| c.2);
-    let a = mean(&|c| (c.2 - at_pivot).abs() <= tol);
-    let b = mean(&|c| c.2 <= fastest + tol);
+    let a = mean(&|c| (c.2 - at_pivot).abs() <= together);
+    let b = mean(&|c| c.2 <= fastest + together);
     let beta_b = world
         .iter()
-        .find(|c| c.2 <= fastest + tol)
+        .find(|c| c.2 <= fastest + together)
         .map_or(pivot, |c| c.0);
     (a, b, beta_b)
 }

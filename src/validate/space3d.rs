@@ -264,15 +264,9 @@ fn forced_wobble(
             &w,
         ));
     }
-    let record = |scale: f64| -> Result<GroundMotion, RunError> {
-        let x = elcentro(models_dir, "elcentro-1940-180.AT2", scale)?;
-        let y = elcentro(models_dir, "elcentro-1940-270.AT2", scale)?;
-        GroundMotion::record(x)
-            .with_horizontal_y(crate::excitation::Motion::Record(y))
-            .map_err(arg)
-    };
+    let pair = elcentro_pair(models_dir, 1.0)?;
     let label = "drum 3D from a wobble, El Centro 1940 (180 + 270), 4 s";
-    let w = wobble_agreement(&body, wobble_start(&body), &record(1.0)?, s, 4.0)?;
+    let w = wobble_agreement(&body, wobble_start(&body), &pair, s, 4.0)?;
     out.extend(wobble_checks(label, &w));
     let fell = |x: Option<f64>| x.unwrap_or(f64::NAN);
     out.push(Check::at_most(
@@ -284,7 +278,7 @@ fn forced_wobble(
         dt: s.dt / 2.0,
         ..*s
     };
-    let w_half = wobble_agreement(&body, wobble_start(&body), &record(1.0)?, &half, 4.0)?;
+    let w_half = wobble_agreement(&body, wobble_start(&body), &pair, &half, 4.0)?;
     out.push(Check::relative(
         format!("{label}: lean error at dt over that at dt / 2 (first order in the step)"),
         w.lean_error / w_half.lean_error,
@@ -526,6 +520,14 @@ fn elcentro(
     .map_err(|e| RunError::Arg(crate::error::ArgError::new("records", e.to_string())))
 }
 
+/// Both bundled El Centro 1940 horizontal components scaled by `scale`: 180 along the
+/// excitation axis, 270 beside it.
+fn elcentro_pair(models_dir: &std::path::Path, scale: f64) -> Result<GroundMotion, RunError> {
+    let x = elcentro(models_dir, "elcentro-1940-180.AT2", scale)?;
+    let y = elcentro(models_dir, "elcentro-1940-270.AT2", scale)?;
+    Ok(GroundMotion::record(x).with_horizontal_y(crate::excitation::Motion::Record(y))?)
+}
+
 /// El Centro 1940 x 2, both horizontal components (`models/records/`): the onset instant and
 /// the azimuth of the rim point that lifts, Rapier 3D against the 3D direct integration, to
 /// 1.9 s (after the onset the two part: the integration rocks on its hinge and lands at
@@ -539,12 +541,7 @@ fn record_pair_onset(
     models_dir: &std::path::Path,
     s: &SimSettings,
 ) -> Result<Vec<Check>, RunError> {
-    let pair = GroundMotion::record(elcentro(models_dir, "elcentro-1940-180.AT2", 2.0)?)
-        .with_horizontal_y(crate::excitation::Motion::Record(elcentro(
-            models_dir,
-            "elcentro-1940-270.AT2",
-            2.0,
-        )?))?;
+    let pair = elcentro_pair(models_dir, 2.0)?;
     let (lag, turn) = onset_agreement(tank, &pair, s, 1.9)?;
     Ok(vec![
         Check::at_most(
